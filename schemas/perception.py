@@ -1,0 +1,41 @@
+"""What segmentation and contact detection produce."""
+
+from __future__ import annotations
+
+from pydantic import Field
+
+from schemas.base import Message, NDArray, Stamp, Vector3
+
+
+class Detection(Message):
+    label: str
+    score: float = Field(ge=0.0, le=1.0)
+    mask: NDArray("bool", 2) = Field(description="H×W instance mask in the camera image")
+    box_xyxy: tuple[float, float, float, float] = Field(description="pixels")
+    centroid_px: tuple[float, float] = Field(description="(u, v) pixels")
+    centroid_camera: Vector3 | None = Field(None, description="metres, camera frame")
+    centroid_base: Vector3 | None = Field(None, description="metres, robot base frame")
+
+
+class DetectRequest(Message):
+    """Find these labels (all produce when empty) in the latest frame of `camera`."""
+
+    labels: list[str] = Field(default_factory=list)
+    camera: str = "table"
+
+
+class Detections(Message):
+    stamp: Stamp
+    camera: str
+    detections: list[Detection]
+    model_id: str
+
+
+class ContactState(Message):
+    """Contact rule of TactEx: SSIM against the reference ≤ threshold AND marker displacement ≥ threshold."""
+
+    stamp: Stamp
+    sensor: str
+    in_contact: bool
+    ssim: float
+    marker_displacement_px: float

@@ -1,0 +1,148 @@
+"""The one registry of every key the platform uses: topics (pub/sub) and queries (request/reply).
+
+A key template is `tactex/{robot}/...` with named `{placeholders}`; `key(robot=..., **params)` fills it,
+and any placeholder left out becomes `*` so the same entry serves subscriptions over many instances.
+No service writes a key string by hand.
+"""
+
+from __future__ import annotations
+
+import re
+import string
+from dataclasses import dataclass
+from enum import Enum
+from typing import Generic, TypeVar
+
+from pydantic import BaseModel
+
+from schemas.analysis import AnalysisAnswer, AnalysisPlan, AnalysisRequest
+from schemas.arm import ArmCommandRequest, ArmResult, ArmState, EStop
+from schemas.hardness import HardnessRequest, HardnessResult
+from schemas.health import HealthQuery, ServiceHealth
+from schemas.jobs import JobEvent, JobList, JobQuery, JobStatus, JobSubmitted
+from schemas.perception import ContactState, DetectRequest, Detections
+from schemas.sensors import AudioChunk, DepthFilterRequest, RgbdFrame, ScaleReading, TactileFrame, Wrench
+
+T = TypeVar("T", bound=BaseModel)
+Req = TypeVar("Req", bound=BaseModel)
+Rep = TypeVar("Rep", bound=BaseModel)
+
+_CHUNK = re.compile(r"^[A-Za-z0-9_\-.]+$")
+
+
+class Delivery(str, Enum):
+    LATEST_WINS = "latest-wins"  # sensor streams: drop the oldest, never block a publisher
+    NEVER_DROP = "never-drop"  # commands, events, results: reliable, back-pressure instead of loss
+
+
+def _fields(template: str) -> list[str]:
+    return [name for _, name, _, _ in string.Formatter().parse(template) if name]
+
+
+def fill(template: str, robot: str | None, params: dict[str, str]) -> str:
+    """Fill a key template; missing placeholders become `*`. Values must be single key chunks."""
+    values = {"robot": robot if robot is not None else "*", **params}
+    for name, value in values.items():
+        if value != "*" and not _CHUNK.match(str(value)):
+            raise ValueError(f"{name}={value!r} is not a valid key chunk (letters, digits, _ - .)")
+    unknown = set(params) - set(_fields(template))
+    if unknown:
+        raise ValueError(f"{template} has no placeholder(s) {sorted(unknown)}")
+    return template.format(**{name: values.get(name, "*") for name in _fields(template)})
+
+
+@dataclass(frozen=True)
+class Topic(Generic[T]):
+    name: str
+    template: str
+    model: type[T]
+    delivery: Delivery
+    doc: str
+
+    def key(self, robot: str | None = None, **params: str) -> str:
+        return fill(self.template, robot, params)
+
+    @property
+    def params(self) -> list[str]:
+        return [p for p in _fields(self.template) if p != "robot"]
+
+
+@dataclass(frozen=True)
+class Query(Generic[Req, Rep]):
+    name: str
+    template: str
+    request: type[Req]
+    reply: type[Rep]
+    doc: str
+    timeout_s: float = 2.0  # default for callers; every call has one
+
+    def key(self, robot: str | None = None, **params: str) -> str:
+        return fill(self.template, robot, params)
+
+    @property
+    def params(self) -> list[str]:
+        return [p for p in _fields(self.template) if p != "robot"]
+
+
+L, N = Delivery.LATEST_WINS, Delivery.NEVER_DROP
+
+# --- topics ------------------------------------------------------------------------------------------
+CAMERA_RGBD = Topic("camera.rgbd", "tactex/{robot}/sensors/camera/{camera}/rgbd", RgbdFrame, L,
+                    "colour + aligned depth, intrinsics and extrinsics")
+TACTILE_FRAME = Topic("tactile.frame", "tactex/{robot}/sensors/tactile/{sensor}/frame", TactileFrame, L,
+                      "GelSight image (+ marker centroids)")
+AUDIO_CHUNK = Topic("audio.chunk", "tactex/{robot}/sensors/audio/{mic}/chunk", AudioChunk, L,
+                    "contact-microphone PCM block")
+SCALE_READING = Topic("scale.reading", "tactex/{robot}/sensors/scale/{scale}/reading", ScaleReading, L,
+                      "weight in grams")
+WRENCH = Topic("wrench", "tactex/{robot}/sensors/wrench/{sensor}", Wrench, L,
+               "6-D wrist wrench and joint torques")
+ARM_STATE = Topic("arm.state", "tactex/{robot}/arm/{arm}/state", ArmState, L, "joints, TCP pose, flags")
+ARM_ESTOP = Topic("arm.estop", "tactex/{robot}/arm/{arm}/estop", EStop, N,
+                  "halt motion within one control tick")
+CONTACT_STATE = Topic("tactile.contact", "tactex/{robot}/tactile/{sensor}/contact", ContactState, L,
+                      "contact / no contact at the sensor frame rate")
+DETECTIONS = Topic("segmentation.detections", "tactex/{robot}/segmentation/{camera}/detections", Detections, L,
+                   "latest detections, for display")
+JOB_EVENTS = Topic("jobs.events", "tactex/{robot}/orchestrator/jobs/{job}/events", JobEvent, N,
+                   "progress of one job, seq without gaps")
+
+# --- queries -----------------------------------------------------------------------------------------
+HEALTH = Query("health", "tactex/{robot}/health/{service}/{instance}", HealthQuery, ServiceHealth,
+               "every service instance answers", timeout_s=1.0)
+DEPTH_FILTERED = Query("sensors.depth_filtered", "tactex/{robot}/sensors/camera/{camera}/filtered",
+                       DepthFilterRequest, RgbdFrame, "per-pixel median depth over the last N frames", 5.0)
+ARM_COMMAND = Query("arm.command", "tactex/{robot}/arm/{arm}/command", ArmCommandRequest, ArmResult,
+                    "move-to, probe, delta step, home, stop", timeout_s=60.0)
+DETECT = Query("segmentation.detect", "tactex/{robot}/segmentation/detect", DetectRequest, Detections,
+               "find objects and their 3-D centroids", timeout_s=10.0)
+HARDNESS = Query("tactile.hardness", "tactex/{robot}/tactile/hardness", HardnessRequest, HardnessResult,
+                 "press sequence → Shore 00", timeout_s=10.0)
+LLM_PARSE = Query("llm.parse", "tactex/{robot}/llm/parse", AnalysisRequest, AnalysisPlan,
+                  "text → plan", timeout_s=10.0)
+LLM_ANSWER = Query("llm.answer", "tactex/{robot}/llm/answer", AnalysisAnswer, AnalysisAnswer,
+                   "facts → one paragraph", timeout_s=30.0)
+JOB_SUBMIT = Query("jobs.submit", "tactex/{robot}/orchestrator/jobs/submit", AnalysisRequest, JobSubmitted,
+                   "queue an analysis job")
+JOB_GET = Query("jobs.get", "tactex/{robot}/orchestrator/jobs/get", JobQuery, JobStatus, "one job's status")
+JOB_CANCEL = Query("jobs.cancel", "tactex/{robot}/orchestrator/jobs/cancel", JobQuery, JobStatus,
+                   "cancel a queued or running job")
+JOB_LIST = Query("jobs.list", "tactex/{robot}/orchestrator/jobs/list", HealthQuery, JobList, "recent jobs")
+
+# Liveliness tokens live under a verbatim `@alive` chunk: `tactex/**` does not match them (DESIGN §7).
+ALIVE_TEMPLATE = "tactex/{robot}/@alive/{service}/{instance}"
+
+TOPICS: dict[str, Topic] = {t.name: t for t in globals().values() if isinstance(t, Topic)}
+QUERIES: dict[str, Query] = {q.name: q for q in globals().values() if isinstance(q, Query)}
+
+
+def alive_key(robot: str | None = None, service: str = "*", instance: str = "*") -> str:
+    return fill(ALIVE_TEMPLATE, robot, {"service": service, "instance": instance})
+
+
+def parse_alive_key(key: str) -> tuple[str, str, str]:
+    """`tactex/rig0/@alive/gateway/ab12` → ("rig0", "gateway", "ab12")."""
+    parts = key.split("/")
+    if len(parts) != 5 or parts[0] != "tactex" or parts[2] != "@alive":
+        raise ValueError(f"not a liveliness key: {key}")
+    return parts[1], parts[3], parts[4]

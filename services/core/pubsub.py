@@ -1,0 +1,121 @@
+"""Typed publishers and subscribers over the topic registry."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import AsyncIterator
+from dataclasses import dataclass
+from typing import Generic, TypeVar
+
+import zenoh
+from pydantic import BaseModel
+
+from schemas.codec import DecodeError, decode, encode
+from schemas.topics import Delivery, Topic
+from services.core.bridge import BackpressureQueue, LatestQueue
+
+log = logging.getLogger(__name__)
+
+T = TypeVar("T", bound=BaseModel)
+
+
+@dataclass(frozen=True)
+class Received(Generic[T]):
+    """A decoded message and the concrete key it arrived on (useful with wildcard subscriptions)."""
+
+    key: str
+    message: T
+
+
+def _qos(delivery: Delivery) -> dict[str, object]:
+    if delivery is Delivery.LATEST_WINS:
+        return {"congestion_control": zenoh.CongestionControl.DROP, "reliability": zenoh.Reliability.BEST_EFFORT}
+    return {"congestion_control": zenoh.CongestionControl.BLOCK, "reliability": zenoh.Reliability.RELIABLE,
+            "priority": zenoh.Priority.INTERACTIVE_HIGH}
+
+
+class Publisher(Generic[T]):
+    """Publishes one topic on one concrete key. `put` checks the message type before encoding."""
+
+    def __init__(self, session: zenoh.Session, topic: Topic[T], key: str) -> None:
+        if "*" in key:
+            raise ValueError(f"cannot publish on a wildcard key {key}: give every placeholder of {topic.template}")
+        self.topic = topic
+        self.key = key
+        self._publisher = session.declare_publisher(key, **_qos(topic.delivery))
+        self.sent = 0
+
+    def put(self, message: T) -> None:
+        """Send one message. Latest-wins never blocks; never-drop blocks only while Zenoh's queue is full."""
+        if not isinstance(message, self.topic.model):
+            raise TypeError(f"{self.topic.name} carries {self.topic.model.__name__}, not {type(message).__name__}")
+        self._publisher.put(bytes(encode(message)))
+        self.sent += 1
+
+    def close(self) -> None:
+        self._publisher.undeclare()
+
+
+def _raw(sample: zenoh.Sample) -> tuple[str, bytes]:
+    return str(sample.key_expr), sample.payload.to_bytes()
+
+
+class Subscriber(Generic[T]):
+    """An async iterator of decoded messages. Malformed payloads are logged, counted and skipped.
+
+    Decoding happens when the consumer takes a message, so frames a latest-wins queue drops are never
+    decoded.
+    """
+
+    def __init__(self, session: zenoh.Session, topic: Topic[T], key: str, loop, capacity: int) -> None:
+        self.topic = topic
+        self.key = key
+        self.malformed = 0
+        if topic.delivery is Delivery.LATEST_WINS:
+            self._queue: LatestQueue | BackpressureQueue = LatestQueue(loop, capacity)
+            self._sub = session.declare_subscriber(key, self._queue.handler(_raw))
+        else:
+            queue: BackpressureQueue = BackpressureQueue(loop, capacity)
+            self._sub = session.declare_subscriber(key, zenoh.handlers.FifoChannel(capacity))
+            queue.attach(self._sub.handler, _raw, key)
+            self._queue = queue
+
+    @property
+    def dropped(self) -> int:
+        return self._queue.dropped
+
+    @property
+    def received(self) -> int:
+        return self._queue.received
+
+    async def recv_received(self) -> Received[T] | None:
+        """The next message with its key, or None once the subscriber is closed."""
+        while True:
+            item = await self._queue.get()
+            if item is None:
+                return None
+            key, payload = item
+            try:
+                return Received(key, decode(payload, self.topic.model))
+            except DecodeError as exc:
+                self.malformed += 1
+                log.warning("dropped a malformed message", extra={"key": key, "error": str(exc)})
+
+    async def recv(self) -> T | None:
+        received = await self.recv_received()
+        return received.message if received else None
+
+    async def __aiter__(self) -> AsyncIterator[T]:
+        while (received := await self.recv_received()) is not None:
+            yield received.message
+
+    async def with_keys(self) -> AsyncIterator[Received[T]]:
+        while (received := await self.recv_received()) is not None:
+            yield received
+
+    def close(self) -> None:
+        try:
+            self._sub.undeclare()
+        except zenoh.ZError:
+            pass  # session already closed
+        self._queue.close()

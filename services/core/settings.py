@@ -1,0 +1,43 @@
+"""Settings every service shares: which robot, how to reach Zenoh, how to log. Env prefix `TACTEX_`."""
+
+from __future__ import annotations
+
+import json
+import uuid
+from typing import Literal
+
+from pydantic import Field, field_validator
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+DEFAULT_ROUTER = "tcp/127.0.0.1:7447"
+
+
+class CoreSettings(BaseSettings):
+    model_config = SettingsConfigDict(env_prefix="TACTEX_", extra="ignore")
+
+    robot_id: str = Field("rig0", pattern=r"^[A-Za-z0-9_\-.]+$", description="namespaces every key")
+    zenoh_mode: Literal["client", "peer", "router"] = "client"
+    zenoh_connect: list[str] = Field(default_factory=lambda: [DEFAULT_ROUTER])
+    zenoh_listen: list[str] = Field(default_factory=list)
+    connect_timeout_s: float = Field(10.0, gt=0, description="how long to retry reaching the router at start")
+    instance: str = Field(default_factory=lambda: uuid.uuid4().hex[:8], pattern=r"^[A-Za-z0-9_\-.]+$")
+    log_level: str = "INFO"
+    log_format: Literal["json", "text"] = "json"
+
+    @field_validator("zenoh_connect", "zenoh_listen", mode="before")
+    @classmethod
+    def _comma_list(cls, value: object) -> object:
+        # Accept `tcp/a:7447,tcp/b:7447` from the environment as well as a JSON list.
+        if isinstance(value, str) and not value.strip().startswith("["):
+            return [v.strip() for v in value.split(",") if v.strip()]
+        return value
+
+    def zenoh_config_json(self) -> str:
+        """Explicit endpoints, multicast scouting off (DESIGN §3)."""
+        config: dict[str, object] = {
+            "mode": self.zenoh_mode,
+            "connect": {"endpoints": self.zenoh_connect},
+            "listen": {"endpoints": self.zenoh_listen},
+            "scouting": {"multicast": {"enabled": False}, "gossip": {"enabled": self.zenoh_mode != "client"}},
+        }
+        return json.dumps(config)
