@@ -46,3 +46,11 @@ class AnalysisAnswer(Message):
     plan: AnalysisPlan
     objects: list[ObjectReport]
     backend: str = Field(description="which answer generator wrote `text`")
+
+
+class AnswerRequest(Message):
+    """The facts the answer generator writes its paragraph from."""
+
+    question: str
+    plan: AnalysisPlan
+    objects: list[ObjectReport]

@@ -30,6 +30,7 @@ class JobStatus(Message):
     progress: float = Field(0.0, ge=0.0, le=1.0)
     answer: AnalysisAnswer | None = None
     error: JobError | None = None
+    last_event_seq: int = Field(-1, ge=-1, description="seq of the newest event emitted for this job")
 
 
 class JobEvent(Message):

@@ -15,7 +15,7 @@ from typing import Generic, TypeVar
 
 from pydantic import BaseModel
 
-from schemas.analysis import AnalysisAnswer, AnalysisPlan, AnalysisRequest
+from schemas.analysis import AnalysisAnswer, AnalysisPlan, AnalysisRequest, AnswerRequest
 from schemas.arm import ArmCommandRequest, ArmResult, ArmState, EStop
 from schemas.hardness import HardnessRequest, HardnessResult
 from schemas.health import HealthQuery, ServiceHealth
@@ -120,7 +120,7 @@ HARDNESS = Query("tactile.hardness", "tactex/{robot}/tactile/hardness", Hardness
                  "press sequence → Shore 00", timeout_s=10.0)
 LLM_PARSE = Query("llm.parse", "tactex/{robot}/llm/parse", AnalysisRequest, AnalysisPlan,
                   "text → plan", timeout_s=10.0)
-LLM_ANSWER = Query("llm.answer", "tactex/{robot}/llm/answer", AnalysisAnswer, AnalysisAnswer,
+LLM_ANSWER = Query("llm.answer", "tactex/{robot}/llm/answer", AnswerRequest, AnalysisAnswer,
                    "facts → one paragraph", timeout_s=30.0)
 JOB_SUBMIT = Query("jobs.submit", "tactex/{robot}/orchestrator/jobs/submit", AnalysisRequest, JobSubmitted,
                    "queue an analysis job")

@@ -19,7 +19,7 @@ from schemas.health import HealthQuery, HealthState, ServiceHealth
 from schemas.topics import HEALTH, Query, Topic, alive_key, parse_alive_key
 from services.core import rpc
 from services.core.errors import ServiceError
-from services.core.pubsub import Publisher, Subscriber
+from services.core.pubsub import Publisher, Subscriber, put_once
 from services.core.session import open_session
 from services.core.settings import CoreSettings
 
@@ -35,7 +35,9 @@ HealthCheck = Callable[[], tuple[HealthState, dict[str, Any]]]
 
 class Node:
     def __init__(self, service: str, settings: CoreSettings | None = None, *,
-                 loop: asyncio.AbstractEventLoop | None = None) -> None:
+                 loop: asyncio.AbstractEventLoop | None = None, announce: bool = True) -> None:
+        """`announce=False` makes a client-only node (the CLI, the launcher): no liveliness token, no
+        health answer, so it never shows up as a service that came and went."""
         self.service = service
         self.settings = settings or CoreSettings()
         self.robot = self.settings.robot_id
@@ -44,10 +46,13 @@ class Node:
         self.started_at = time.time()
         self._closables: list[Any] = []
         self._health_check: HealthCheck | None = None
+        self._token: zenoh.LivelinessToken | None = None
         self.session: zenoh.Session = open_session(self.settings)
         try:
-            self._token = self.session.liveliness().declare_token(alive_key(self.robot, service, self.instance))
-            self.serve(HEALTH, self._answer_health, service=service, instance=self.instance)
+            if announce:
+                key = alive_key(self.robot, service, self.instance)
+                self._token = self.session.liveliness().declare_token(key)
+                self.serve(HEALTH, self._answer_health, service=service, instance=self.instance)
         except BaseException:
             self.session.close()
             raise
@@ -58,6 +63,10 @@ class Node:
         pub = Publisher(self.session, topic, topic.key(self.robot, **params))
         self._closables.append(pub)
         return pub
+
+    def put(self, topic: Topic[T], message: T, **params: str) -> None:
+        """Publish one message on a key used rarely (no publisher kept)."""
+        put_once(self.session, topic, topic.key(self.robot, **params), message)
 
     def subscribe(self, topic: Topic[T], *, capacity: int | None = None, robot: str | None = None,
                   **params: str) -> Subscriber[T]:
@@ -140,6 +149,12 @@ class Node:
                 pass
 
     # --- lifecycle -----------------------------------------------------------------------------------
+    def release(self, item: Any) -> None:
+        """Close one publisher, subscriber or responder made by this node before the node closes."""
+        if item in self._closables:
+            self._closables.remove(item)
+        item.close()
+
     def close(self) -> None:
         """Undeclare everything and close the session (an open session keeps a process alive)."""
         if self.session.is_closed():
@@ -149,10 +164,11 @@ class Node:
                 item.close()
             except Exception:  # closing must go on for the rest
                 log.exception("close failed", extra={"item": repr(item)})
-        try:
-            self._token.undeclare()
-        except zenoh.ZError:
-            pass
+        if self._token is not None:
+            try:
+                self._token.undeclare()
+            except zenoh.ZError:
+                pass
         self.session.close()
         log.info("node closed")
 

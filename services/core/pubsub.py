@@ -34,12 +34,30 @@ def _qos(delivery: Delivery) -> dict[str, object]:
             "priority": zenoh.Priority.INTERACTIVE_HIGH}
 
 
+def _check_key(topic: Topic, key: str) -> None:
+    if "*" in key:
+        raise ValueError(f"cannot publish on a wildcard key {key}: give every placeholder of {topic.template}")
+
+
+def _check_type(topic: Topic, message: BaseModel) -> None:
+    if not isinstance(message, topic.model):
+        raise TypeError(f"{topic.name} carries {topic.model.__name__}, not {type(message).__name__}")
+
+
+def put_once(session: zenoh.Session, topic: Topic[T], key: str, message: T) -> None:
+    """Publish one message without declaring a publisher (for keys used once, like a job's events)."""
+    _check_key(topic, key)
+    _check_type(topic, message)
+    qos = _qos(topic.delivery)
+    qos.pop("reliability")  # a session-level put takes the transport's reliability
+    session.put(key, bytes(encode(message)), **qos)
+
+
 class Publisher(Generic[T]):
     """Publishes one topic on one concrete key. `put` checks the message type before encoding."""
 
     def __init__(self, session: zenoh.Session, topic: Topic[T], key: str) -> None:
-        if "*" in key:
-            raise ValueError(f"cannot publish on a wildcard key {key}: give every placeholder of {topic.template}")
+        _check_key(topic, key)
         self.topic = topic
         self.key = key
         self._publisher = session.declare_publisher(key, **_qos(topic.delivery))
@@ -47,13 +65,20 @@ class Publisher(Generic[T]):
 
     def put(self, message: T) -> None:
         """Send one message. Latest-wins never blocks; never-drop blocks only while Zenoh's queue is full."""
-        if not isinstance(message, self.topic.model):
-            raise TypeError(f"{self.topic.name} carries {self.topic.model.__name__}, not {type(message).__name__}")
+        _check_type(self.topic, message)
         self._publisher.put(bytes(encode(message)))
         self.sent += 1
 
+    @property
+    def has_subscribers(self) -> bool:
+        """True when at least one subscriber matches this key (Zenoh matching status)."""
+        return bool(self._publisher.matching_status.matching)
+
     def close(self) -> None:
-        self._publisher.undeclare()
+        try:
+            self._publisher.undeclare()
+        except zenoh.ZError:
+            pass  # session already closed
 
 
 def _raw(sample: zenoh.Sample) -> tuple[str, bytes]:

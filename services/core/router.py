@@ -11,7 +11,7 @@ from pydantic_settings import SettingsConfigDict
 
 from services.core.logging import configure_logging
 from services.core.session import open_session
-from services.core.settings import DEFAULT_ROUTER, CoreSettings
+from services.core.settings import DEFAULT_ROUTER, CoreSettings, EnvList
 
 log = logging.getLogger(__name__)
 
@@ -19,7 +19,7 @@ log = logging.getLogger(__name__)
 class RouterSettings(CoreSettings):
     model_config = SettingsConfigDict(env_prefix="TACTEX_ROUTER_", extra="ignore")
 
-    listen: list[str] = Field(default_factory=lambda: [DEFAULT_ROUTER])
+    listen: EnvList = Field(default_factory=lambda: [DEFAULT_ROUTER])
 
 
 def run_router(settings: RouterSettings | None = None) -> None:

@@ -4,12 +4,23 @@ from __future__ import annotations
 
 import json
 import uuid
-from typing import Literal
+from typing import Annotated, Literal
 
-from pydantic import Field, field_validator
-from pydantic_settings import BaseSettings, SettingsConfigDict
+from pydantic import BeforeValidator, Field
+from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
 
 DEFAULT_ROUTER = "tcp/127.0.0.1:7447"
+
+
+def _split_list(value: object) -> object:
+    """Environment lists: `a,b,c` or a JSON list."""
+    if isinstance(value, str):
+        text = value.strip()
+        return json.loads(text) if text.startswith("[") else [v.strip() for v in text.split(",") if v.strip()]
+    return value
+
+
+EnvList = Annotated[list[str], NoDecode, BeforeValidator(_split_list)]
 
 
 class CoreSettings(BaseSettings):
@@ -17,20 +28,12 @@ class CoreSettings(BaseSettings):
 
     robot_id: str = Field("rig0", pattern=r"^[A-Za-z0-9_\-.]+$", description="namespaces every key")
     zenoh_mode: Literal["client", "peer", "router"] = "client"
-    zenoh_connect: list[str] = Field(default_factory=lambda: [DEFAULT_ROUTER])
-    zenoh_listen: list[str] = Field(default_factory=list)
+    zenoh_connect: EnvList = Field(default_factory=lambda: [DEFAULT_ROUTER])
+    zenoh_listen: EnvList = Field(default_factory=list)
     connect_timeout_s: float = Field(10.0, gt=0, description="how long to retry reaching the router at start")
     instance: str = Field(default_factory=lambda: uuid.uuid4().hex[:8], pattern=r"^[A-Za-z0-9_\-.]+$")
     log_level: str = "INFO"
     log_format: Literal["json", "text"] = "json"
-
-    @field_validator("zenoh_connect", "zenoh_listen", mode="before")
-    @classmethod
-    def _comma_list(cls, value: object) -> object:
-        # Accept `tcp/a:7447,tcp/b:7447` from the environment as well as a JSON list.
-        if isinstance(value, str) and not value.strip().startswith("["):
-            return [v.strip() for v in value.split(",") if v.strip()]
-        return value
 
     def zenoh_config_json(self) -> str:
         """Explicit endpoints, multicast scouting off (DESIGN §3)."""

@@ -1,0 +1,73 @@
+"""Jobs: `POST /analyze`, `GET /jobs`, `GET /jobs/{id}`, `POST /jobs/{id}/cancel`, `WS /ws/jobs/{id}`."""
+
+from __future__ import annotations
+
+from fastapi import APIRouter, Response, WebSocket, WebSocketDisconnect, status
+
+from gateway.deps import MonitorDep, NodeDep, WsNodeDep
+from schemas.analysis import AnalysisRequest
+from schemas.health import HealthQuery
+from schemas.jobs import TERMINAL_STATES, JobList, JobQuery, JobStatus, JobSubmitted
+from schemas.topics import JOB_CANCEL, JOB_EVENTS, JOB_GET, JOB_LIST, JOB_SUBMIT
+from services.core import ServiceError, ServiceUnavailable
+
+router = APIRouter(tags=["jobs"])
+
+
+@router.post("/analyze", status_code=status.HTTP_202_ACCEPTED, response_model=JobSubmitted,
+             responses={503: {"description": "no orchestrator is running"}})
+async def analyze(request: AnalysisRequest, node: NodeDep, monitor: MonitorDep, response: Response) -> JobSubmitted:
+    """Queue an analysis; follow it at `GET /jobs/{id}` or `WS /ws/jobs/{id}`."""
+    if not monitor.alive("orchestrator"):
+        raise ServiceUnavailable("no orchestrator is running: start it with `tactex up` "
+                                 "(or `python -m services.orchestrator`)", service="gateway")
+    submitted = await node.call(JOB_SUBMIT, request)
+    response.headers["Location"] = f"/jobs/{submitted.job_id}"
+    return submitted
+
+
+@router.get("/jobs", response_model=JobList)
+async def list_jobs(node: NodeDep) -> JobList:
+    return await node.call(JOB_LIST, HealthQuery())
+
+
+@router.get("/jobs/{job_id}", response_model=JobStatus, responses={404: {"description": "no such job"}})
+async def get_job(job_id: str, node: NodeDep) -> JobStatus:
+    return await node.call(JOB_GET, JobQuery(job_id=job_id))
+
+
+@router.post("/jobs/{job_id}/cancel", response_model=JobStatus)
+async def cancel_job(job_id: str, node: NodeDep) -> JobStatus:
+    return await node.call(JOB_CANCEL, JobQuery(job_id=job_id))
+
+
+@router.websocket("/ws/jobs/{job_id}")
+async def job_events(websocket: WebSocket, job_id: str, node: WsNodeDep) -> None:
+    """Sends `{"type": "status", ...}` first, then `{"type": "event", ...}` per event until the job ends.
+
+    Subscribing before reading the status means no event falls between the two.
+    """
+    await websocket.accept()
+    events = node.subscribe(JOB_EVENTS, job=job_id)
+    try:
+        try:
+            job = await node.call(JOB_GET, JobQuery(job_id=job_id))
+        except ServiceError as exc:
+            await websocket.send_json({"type": "error", "code": exc.code, "message": str(exc)})
+            await websocket.close(code=1011 if exc.code != "not_found" else 1008)
+            return
+        await websocket.send_text('{"type":"status","job":' + job.model_dump_json() + "}")
+        last_seq, state = job.last_event_seq, job.state
+        while state not in TERMINAL_STATES:
+            event = await events.recv()
+            if event is None:
+                break
+            if event.seq <= last_seq:
+                continue
+            last_seq, state = event.seq, event.state
+            await websocket.send_text('{"type":"event","event":' + event.model_dump_json() + "}")
+        await websocket.close()
+    except WebSocketDisconnect:
+        pass
+    finally:
+        node.release(events)

@@ -1,0 +1,1 @@
+"""Orchestrator: the job queue and the TactEx analysis pipeline (see `pipeline.py`)."""

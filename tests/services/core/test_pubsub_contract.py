@@ -1,0 +1,79 @@
+"""Pub/sub across processes, per delivery policy, over a real router."""
+
+from __future__ import annotations
+
+import asyncio
+
+import zenoh
+
+from schemas.sensors import ScaleReading
+from schemas.topics import JOB_EVENTS, SCALE_READING
+from services.core import Node
+from tests.conftest import Bus, wait_alive
+
+
+async def test_never_drop_delivers_everything_in_order_to_a_slow_consumer(bus: Bus, node: Node) -> None:
+    n = 3000
+    events = node.subscribe(JOB_EVENTS, job="flood", capacity=8)
+    bus.spawn("-m", "tests.helpers.bus_peer", "publish-events", str(n))
+    seqs = []
+    while len(seqs) < n:
+        event = await asyncio.wait_for(events.recv(), 20)
+        seqs.append(event.seq)
+        if len(seqs) < 200:
+            await asyncio.sleep(0.002)  # fall behind: the publisher must wait, not lose messages
+    assert seqs == list(range(n))
+    assert events.dropped == 0
+
+
+async def test_latest_wins_keeps_the_newest_for_a_slow_consumer(bus: Bus, node: Node) -> None:
+    readings = node.subscribe(SCALE_READING, scale="table", capacity=1)
+    bus.spawn("-m", "tests.helpers.bus_peer", "publish-scale", "200", "400")
+    first = await asyncio.wait_for(readings.recv(), 20)
+    await asyncio.sleep(1.5)  # the publisher sends the rest meanwhile; only the newest is kept
+    last = await asyncio.wait_for(readings.recv(), 5)
+    assert isinstance(first, ScaleReading)
+    assert last.stamp.seq == 199
+    assert readings.dropped > 0
+
+
+async def test_wildcard_subscription_reports_the_concrete_key(bus: Bus, node: Node) -> None:
+    readings = node.subscribe(SCALE_READING)  # every scale on this robot
+    bus.spawn("-m", "tests.helpers.bus_peer", "publish-scale", "50", "100")
+    received = await asyncio.wait_for(readings.recv_received(), 20)
+    assert received.key == SCALE_READING.key(bus.robot, scale="table")
+
+
+async def test_malformed_payload_is_dropped_and_the_subscriber_lives_on(bus: Bus, node: Node) -> None:
+    readings = node.subscribe(SCALE_READING, scale="table", capacity=16)
+    await asyncio.sleep(0.2)
+    key = SCALE_READING.key(bus.robot, scale="table")
+    raw = zenoh.open(zenoh.Config.from_json5(bus.settings().zenoh_config_json()))
+    try:
+        raw.put(key, b"not a message at all")
+        raw.put(key, b"TXM1\xff\xff\xff\xff")  # right magic, impossible header
+    finally:
+        raw.close()
+    bus.spawn("-m", "tests.helpers.bus_peer", "publish-scale", "5", "50")
+    reading = await asyncio.wait_for(readings.recv(), 20)
+    assert isinstance(reading, ScaleReading)
+    assert readings.malformed == 2
+
+
+async def test_publisher_refuses_wildcards_and_wrong_types(node: Node) -> None:
+    import pytest
+
+    with pytest.raises(ValueError, match="wildcard"):
+        node.publisher(SCALE_READING)
+    pub = node.publisher(SCALE_READING, scale="table")
+    with pytest.raises(TypeError, match="ScaleReading"):
+        pub.put(object())  # type: ignore[arg-type]
+
+
+async def test_liveliness_appears_and_disappears_with_the_process(bus: Bus, node: Node) -> None:
+    from tests.conftest import wait_gone
+
+    proc = bus.spawn("-m", "tests.helpers.bus_peer", "idle")
+    await wait_alive(node, "peer-idle")
+    proc.kill()  # no clean shutdown: the router must notice the lost session
+    await wait_gone(node, "peer-idle")
