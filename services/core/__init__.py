@@ -4,6 +4,8 @@
     from services.core import Node, run
 
     async def main(node: Node) -> None:
+        # declare responders and subscriptions before the first await: the service is announced
+        # as alive once `main` first waits
         async for reading in node.subscribe(SCALE_READING, scale="table"):
             ...
 

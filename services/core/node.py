@@ -36,8 +36,8 @@ HealthCheck = Callable[[], tuple[HealthState, dict[str, Any]]]
 class Node:
     def __init__(self, service: str, settings: CoreSettings | None = None, *,
                  loop: asyncio.AbstractEventLoop | None = None, announce: bool = True) -> None:
-        """`announce=False` makes a client-only node (the CLI, the launcher): no liveliness token, no
-        health answer, so it never shows up as a service that came and went."""
+        """`announce=False` defers the liveliness token and health answer to `announce()`; a node that
+        never announces is a client only (the CLI, the launcher) and never shows up as a service."""
         self.service = service
         self.settings = settings or CoreSettings()
         self.robot = self.settings.robot_id
@@ -48,15 +48,20 @@ class Node:
         self._health_check: HealthCheck | None = None
         self._token: zenoh.LivelinessToken | None = None
         self.session: zenoh.Session = open_session(self.settings)
-        try:
-            if announce:
-                key = alive_key(self.robot, service, self.instance)
-                self._token = self.session.liveliness().declare_token(key)
-                self.serve(HEALTH, self._answer_health, service=service, instance=self.instance)
-        except BaseException:
-            self.session.close()
-            raise
+        if announce:
+            try:
+                self.announce()
+            except BaseException:
+                self.session.close()
+                raise
         log.info("node up", extra={"robot": self.robot, "endpoints": self.settings.zenoh_connect})
+
+    def announce(self) -> None:
+        """Declare the liveliness token and start answering health: from now on the service counts as up."""
+        if self._token is not None:
+            return
+        self.serve(HEALTH, self._answer_health, service=self.service, instance=self.instance)
+        self._token = self.session.liveliness().declare_token(alive_key(self.robot, self.service, self.instance))
 
     # --- pub/sub -------------------------------------------------------------------------------------
     def publisher(self, topic: Topic[T], **params: str) -> Publisher[T]:

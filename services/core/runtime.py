@@ -24,9 +24,14 @@ async def serve_until_stopped(service: str, main: ServiceMain, settings: CoreSet
     stop = asyncio.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
         loop.add_signal_handler(sig, stop.set)
-    node = Node(service, settings)
+    node = Node(service, settings, announce=False)
     try:
         task = asyncio.create_task(main(node), name=f"{service}.main")
+        # Let `main` run up to its first await, where it has declared its responders and subscribers;
+        # only then does the service count as alive, so "alive" always means "answering".
+        await asyncio.sleep(0)
+        if not task.done():
+            node.announce()
         stopper = asyncio.create_task(stop.wait())
         await asyncio.wait({task, stopper}, return_when=asyncio.FIRST_COMPLETED)
         stopper.cancel()

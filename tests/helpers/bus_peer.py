@@ -6,7 +6,8 @@ Modes:
   publish-events N     publish N JobEvents (never-drop) on job "flood" once a subscriber matches
   publish-scale N HZ   publish N ScaleReadings (latest-wins) at HZ
   publish-rgbd HZ      publish 320×240 RGB-D frames on camera "table" at HZ until stopped
-  idle                 only be alive (for liveliness tests)
+  idle [NAME]          only be alive, as service NAME (default peer-idle)
+  slow-llm             be the "llm" service, whose parse never finishes (a job stays running)
 """
 
 from __future__ import annotations
@@ -17,11 +18,11 @@ from datetime import UTC, datetime
 
 import numpy as np
 
-from schemas.analysis import AnalysisRequest
+from schemas.analysis import AnalysisPlan, AnalysisRequest
 from schemas.base import Stamp
 from schemas.jobs import JobEvent, JobQuery, JobStatus
 from schemas.sensors import CameraIntrinsics, RgbdFrame, ScaleReading
-from schemas.topics import CAMERA_RGBD, JOB_EVENTS, JOB_GET, SCALE_READING
+from schemas.topics import CAMERA_RGBD, JOB_EVENTS, JOB_GET, LLM_PARSE, SCALE_READING
 from services.core import Node, NotFound, run
 
 
@@ -66,14 +67,26 @@ async def publish_scale(node: Node, n: int, hz: float) -> None:
 async def publish_rgbd(node: Node, hz: float) -> None:
     pub = node.publisher(CAMERA_RGBD, camera="table")
     intr = CameraIntrinsics(width=320, height=240, fx=300, fy=300, cx=160, cy=120)
+    rng = np.random.default_rng(0)
     seq = 0
     while True:
-        rgb = np.zeros((240, 320, 3), np.uint8)
-        rgb[:, :, 0] = 200  # red image, so the test can check colours survive the JPEG relay
+        # Red with noise: colours must survive the JPEG relay, and noise keeps each JPEG large
+        # (~100 kB) so a stalled WebSocket client really fills its buffers.
+        rgb = rng.integers(0, 40, (240, 320, 3), dtype=np.uint8)
+        rgb[:, :, 0] += 200
         pub.put(RgbdFrame(stamp=Stamp(seq=seq), camera="table", rgb=rgb,
                           depth=np.full((240, 320), 0.5, np.float32), intrinsics=intr))
         seq += 1
         await asyncio.sleep(1 / hz)
+
+
+async def slow_llm(node: Node) -> None:
+    async def parse(_: AnalysisRequest) -> AnalysisPlan:
+        await asyncio.sleep(3600)
+        raise AssertionError("unreachable")
+
+    node.serve(LLM_PARSE, parse)
+    await asyncio.Event().wait()
 
 
 def main() -> None:
@@ -84,8 +97,10 @@ def main() -> None:
         "publish-scale": lambda node: publish_scale(node, int(args[0]), float(args[1])),
         "publish-rgbd": lambda node: publish_rgbd(node, float(args[0])),
         "idle": lambda node: asyncio.Event().wait(),
+        "slow-llm": slow_llm,
     }
-    run(f"peer-{mode}", mains[mode])
+    names = {"idle": args[0] if args else "peer-idle", "slow-llm": "llm"}
+    run(names.get(mode, f"peer-{mode}"), mains[mode])
 
 
 if __name__ == "__main__":

@@ -1,0 +1,65 @@
+# TactEx platform: a Zenoh router, one container per service, the gateway.
+# Validate with `docker-compose -f compose.yaml config -q` (CI does). Running it needs a Docker engine.
+x-tactex-service: &tactex-service
+  build: .
+  image: tactex:0.1.0
+  restart: unless-stopped
+  environment: &tactex-env
+    TACTEX_ROBOT_ID: ${TACTEX_ROBOT_ID:-rig0}
+    TACTEX_ZENOH_CONNECT: tcp/router:7447
+    TACTEX_LOG_FORMAT: json
+  depends_on:
+    router:
+      condition: service_healthy
+
+services:
+  router:
+    image: eclipse/zenoh:1.10.2
+    restart: unless-stopped
+    # Explicit endpoint, no multicast scouting; the REST plugin only serves the health check.
+    command: ["-l", "tcp/0.0.0.0:7447", "--no-multicast-scouting", "--rest-http-port", "8000"]
+    ports:
+      - "7447:7447"
+    healthcheck:
+      test: ["CMD-SHELL", "wget -q -O - http://localhost:8000/@/local/router >/dev/null || exit 1"]
+      interval: 5s
+      timeout: 3s
+      retries: 10
+
+  orchestrator:
+    <<: *tactex-service
+    command: ["python", "-m", "services.orchestrator"]
+    environment:
+      <<: *tactex-env
+      TACTEX_ORCHESTRATOR_STORE_PATH: /app/var/orchestrator/jobs.sqlite3
+    volumes:
+      - orchestrator-jobs:/app/var/orchestrator
+    healthcheck:
+      test: ["CMD", "tactex", "health-check", "orchestrator"]
+      interval: 5s
+      timeout: 5s
+      retries: 10
+
+  gateway:
+    <<: *tactex-service
+    command: ["python", "-m", "gateway"]
+    environment:
+      <<: *tactex-env
+      TACTEX_GATEWAY_HOST: 0.0.0.0
+      TACTEX_GATEWAY_PORT: "8000"
+      TACTEX_GATEWAY_EXPECTED_SERVICES: orchestrator
+    ports:
+      - "8000:8000"
+    depends_on:
+      router:
+        condition: service_healthy
+      orchestrator:
+        condition: service_healthy
+    healthcheck:
+      test: ["CMD", "tactex", "health-check", "gateway"]
+      interval: 5s
+      timeout: 5s
+      retries: 10
+
+volumes:
+  orchestrator-jobs:
