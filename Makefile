@@ -18,6 +18,7 @@ up: venv
 	$(BIN)/tactex up
 
 test: venv
+	$(BIN)/ruff check .
 	$(BIN)/python -m pytest -q -ra
 
 test-fast: venv

@@ -40,6 +40,18 @@ services:
       timeout: 5s
       retries: 10
 
+  safety:
+    <<: *tactex-service
+    command: ["python", "-m", "services.safety"]
+    environment:
+      <<: *tactex-env
+      TACTEX_SAFETY_MAX_FORCE_N: "30"
+    healthcheck:
+      test: ["CMD", "tactex", "health-check", "safety"]
+      interval: 5s
+      timeout: 5s
+      retries: 10
+
   gateway:
     <<: *tactex-service
     command: ["python", "-m", "gateway"]
@@ -47,7 +59,7 @@ services:
       <<: *tactex-env
       TACTEX_GATEWAY_HOST: 0.0.0.0
       TACTEX_GATEWAY_PORT: "8000"
-      TACTEX_GATEWAY_EXPECTED_SERVICES: orchestrator
+      TACTEX_GATEWAY_EXPECTED_SERVICES: orchestrator,safety
     ports:
       - "8000:8000"
     depends_on:

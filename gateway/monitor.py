@@ -9,7 +9,6 @@ from dataclasses import dataclass, field
 
 from services.core import Node
 
-
 MAX_LOST = 50  # lost instances kept for display; older ones are forgotten
 
 

@@ -53,5 +53,9 @@ class JobQuery(Message):
     job_id: str = Field(min_length=1)
 
 
+class JobListQuery(Message):
+    limit: int = Field(50, ge=1, le=1000, description="newest first")
+
+
 class JobList(Message):
     jobs: list[JobStatus]

@@ -10,7 +10,7 @@ from __future__ import annotations
 import re
 import string
 from dataclasses import dataclass
-from enum import Enum
+from enum import StrEnum
 from typing import Generic, TypeVar
 
 from pydantic import BaseModel
@@ -19,8 +19,8 @@ from schemas.analysis import AnalysisAnswer, AnalysisPlan, AnalysisRequest, Answ
 from schemas.arm import ArmCommandRequest, ArmResult, ArmState, EStop
 from schemas.hardness import HardnessRequest, HardnessResult
 from schemas.health import HealthQuery, ServiceHealth
-from schemas.jobs import JobEvent, JobList, JobQuery, JobStatus, JobSubmitted
-from schemas.perception import ContactState, DetectRequest, Detections
+from schemas.jobs import JobEvent, JobList, JobListQuery, JobQuery, JobStatus, JobSubmitted
+from schemas.perception import ContactState, Detections, DetectRequest
 from schemas.sensors import AudioChunk, DepthFilterRequest, RgbdFrame, ScaleReading, TactileFrame, Wrench
 
 T = TypeVar("T", bound=BaseModel)
@@ -30,7 +30,7 @@ Rep = TypeVar("Rep", bound=BaseModel)
 _CHUNK = re.compile(r"^[A-Za-z0-9_\-.]+$")
 
 
-class Delivery(str, Enum):
+class Delivery(StrEnum):
     LATEST_WINS = "latest-wins"  # sensor streams: drop the oldest, never block a publisher
     NEVER_DROP = "never-drop"  # commands, events, results: reliable, back-pressure instead of loss
 
@@ -127,7 +127,7 @@ JOB_SUBMIT = Query("jobs.submit", "tactex/{robot}/orchestrator/jobs/submit", Ana
 JOB_GET = Query("jobs.get", "tactex/{robot}/orchestrator/jobs/get", JobQuery, JobStatus, "one job's status")
 JOB_CANCEL = Query("jobs.cancel", "tactex/{robot}/orchestrator/jobs/cancel", JobQuery, JobStatus,
                    "cancel a queued or running job")
-JOB_LIST = Query("jobs.list", "tactex/{robot}/orchestrator/jobs/list", HealthQuery, JobList, "recent jobs")
+JOB_LIST = Query("jobs.list", "tactex/{robot}/orchestrator/jobs/list", JobListQuery, JobList, "recent jobs")
 
 # Liveliness tokens live under a verbatim `@alive` chunk: `tactex/**` does not match them (DESIGN §7).
 ALIVE_TEMPLATE = "tactex/{robot}/@alive/{service}/{instance}"

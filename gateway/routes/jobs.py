@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from fastapi import APIRouter, Response, WebSocket, WebSocketDisconnect, status
+from typing import Annotated
+
+from fastapi import APIRouter, Query, Response, WebSocket, WebSocketDisconnect, status
 
 from gateway.deps import MonitorDep, NodeDep, WsNodeDep
 from schemas.analysis import AnalysisRequest
-from schemas.health import HealthQuery
-from schemas.jobs import TERMINAL_STATES, JobList, JobQuery, JobStatus, JobSubmitted
+from schemas.jobs import TERMINAL_STATES, JobList, JobListQuery, JobQuery, JobStatus, JobSubmitted
 from schemas.topics import JOB_CANCEL, JOB_EVENTS, JOB_GET, JOB_LIST, JOB_SUBMIT
 from services.core import ServiceError, ServiceUnavailable
 
@@ -27,8 +28,9 @@ async def analyze(request: AnalysisRequest, node: NodeDep, monitor: MonitorDep, 
 
 
 @router.get("/jobs", response_model=JobList)
-async def list_jobs(node: NodeDep) -> JobList:
-    return await node.call(JOB_LIST, HealthQuery())
+async def list_jobs(node: NodeDep, limit: Annotated[int, Query(ge=1, le=1000)] = 50) -> JobList:
+    """The newest jobs first."""
+    return await node.call(JOB_LIST, JobListQuery(limit=limit))
 
 
 @router.get("/jobs/{job_id}", response_model=JobStatus, responses={404: {"description": "no such job"}})

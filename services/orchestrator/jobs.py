@@ -8,8 +8,16 @@ import uuid
 from collections.abc import Awaitable, Callable
 
 from schemas.analysis import AnalysisAnswer, AnalysisRequest
-from schemas.health import HealthQuery
-from schemas.jobs import TERMINAL_STATES, JobError, JobEvent, JobList, JobQuery, JobStatus, JobSubmitted
+from schemas.jobs import (
+    TERMINAL_STATES,
+    JobError,
+    JobEvent,
+    JobList,
+    JobListQuery,
+    JobQuery,
+    JobStatus,
+    JobSubmitted,
+)
 from schemas.topics import JOB_EVENTS
 from services.core import Conflict, Node, NotFound, ServiceError
 from services.orchestrator.pipeline import Report
@@ -61,8 +69,8 @@ class JobRunner:
             return job  # the runner records the cancellation when the pipeline unwinds
         return self._emit(job, state="cancelled", message="cancelled before it started")
 
-    async def list(self, _: HealthQuery) -> JobList:
-        return JobList(jobs=self.store.recent())
+    async def list(self, query: JobListQuery) -> JobList:
+        return JobList(jobs=self.store.recent(query.limit))
 
     # --- the runner ----------------------------------------------------------------------------------
     async def run_forever(self) -> None:

@@ -9,8 +9,7 @@ from pathlib import Path
 import pytest
 
 from schemas.analysis import AnalysisRequest
-from schemas.health import HealthQuery
-from schemas.jobs import JobEvent, JobQuery, JobStatus
+from schemas.jobs import JobEvent, JobListQuery, JobQuery, JobStatus
 from schemas.topics import JOB_CANCEL, JOB_EVENTS, JOB_GET, JOB_LIST, JOB_SUBMIT
 from services.core import Conflict, Node, NotFound
 from tests.conftest import Bus, wait_alive, wait_gone
@@ -47,7 +46,7 @@ async def test_job_without_its_services_fails_with_a_typed_error_and_gapless_eve
         seen.append(await asyncio.wait_for(events.recv(), 5))
     assert [e.seq for e in seen] == list(range(len(seen)))
     assert seen[-1].seq == job.last_event_seq
-    listed = await node.call(JOB_LIST, HealthQuery())
+    listed = await node.call(JOB_LIST, JobListQuery())
     assert [j.job_id for j in listed.jobs] == [submitted.job_id]
 
 

@@ -1,0 +1,10 @@
+"""The README's topic table is the registry's (regenerate with `tactex topics`)."""
+
+from __future__ import annotations
+
+from services.cli.bus_commands import topic_table
+from tests.conftest import ROOT
+
+
+def test_readme_lists_every_topic_and_query() -> None:
+    assert topic_table() in (ROOT / "README.md").read_text()
