@@ -13,7 +13,7 @@ def main() -> None:
     configure_logging("gateway", core.instance, core.log_level, core.log_format)
     # Short graceful shutdown: open WebSockets must not hold a stop beyond the 2 s budget.
     uvicorn.run(create_app(settings, core), host=settings.host, port=settings.port, log_config=None,
-                timeout_graceful_shutdown=1, ws="websockets-sansio")
+                timeout_graceful_shutdown=1, ws="websockets-sansio", loop="uvloop")
 
 
 if __name__ == "__main__":

@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import asyncio
 import json
 import sys
 
 import typer
 
 from services.cli import bus_commands, schema_commands
+from services.core.runtime import run_loop
 
 app = typer.Typer(help="TactEx platform: robot software that sees, hears and feels.", no_args_is_help=True,
                   add_completion=False, pretty_exceptions_enable=False)
@@ -24,7 +24,7 @@ def up() -> None:
 
     core = CoreSettings(log_format="text")
     configure_logging("launcher", core.instance, core.log_level, "text")
-    raise typer.Exit(asyncio.run(Supervisor(UpSettings(), core).run()))
+    raise typer.Exit(run_loop(Supervisor(UpSettings(), core).run()))
 
 
 @app.command()
@@ -38,7 +38,7 @@ def router() -> None:
 @app.command()
 def status(as_json: bool = typer.Option(False, "--json", help="print JSON instead of a table")) -> None:
     """List the live services from Zenoh liveliness, with each instance's health."""
-    rows = asyncio.run(bus_commands.live_services())
+    rows = run_loop(bus_commands.live_services())
     if as_json:
         print(json.dumps(rows, indent=2))
         return
@@ -54,7 +54,7 @@ def status(as_json: bool = typer.Option(False, "--json", help="print JSON instea
 @app.command("health-check")
 def health_check(service: str, timeout: float = 2.0) -> None:
     """Exit 0 when at least one instance of SERVICE is alive and answers its health query (compose)."""
-    ok = asyncio.run(bus_commands.service_healthy(service, timeout))
+    ok = run_loop(bus_commands.service_healthy(service, timeout))
     raise typer.Exit(0 if ok else 1)
 
 
@@ -67,7 +67,7 @@ def topics() -> None:
 @app.command()
 def analyze(text: str, timeout: float = typer.Option(600.0, help="seconds to wait for the answer")) -> None:
     """Ask a question ("which banana is ripest?"), follow the job and print the answer."""
-    code = asyncio.run(bus_commands.analyze(text, timeout))
+    code = run_loop(bus_commands.analyze(text, timeout))
     sys.exit(code)
 
 

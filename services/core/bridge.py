@@ -76,7 +76,9 @@ class LatestQueue(_LoopQueue[Item]):
             except RuntimeError:  # the loop is gone; the subscriber is being torn down
                 pass
 
-        return zenoh.handlers.Callback(on_sample, self.close)
+        # indirect=False: run on Zenoh's own thread. The callback only hands over to the loop, and the
+        # default (a Python thread hop per sample) costs ~150 µs per message.
+        return zenoh.handlers.Callback(on_sample, self.close, indirect=False)
 
 
 class BackpressureQueue(_LoopQueue[Item]):

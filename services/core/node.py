@@ -143,7 +143,8 @@ class Node:
             self.loop.call_soon_threadsafe(queue.put_nowait, event)
 
         sub = self.session.liveliness().declare_subscriber(alive_key(self.robot, service),
-                                                           zenoh.handlers.Callback(on_sample), history=True)
+                                                           zenoh.handlers.Callback(on_sample, indirect=False),
+                                                           history=True)
         try:
             while True:
                 yield await queue.get()

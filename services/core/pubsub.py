@@ -50,7 +50,7 @@ def put_once(session: zenoh.Session, topic: Topic[T], key: str, message: T) -> N
     _check_type(topic, message)
     qos = _qos(topic.delivery)
     qos.pop("reliability")  # a session-level put takes the transport's reliability
-    session.put(key, bytes(encode(message)), **qos)
+    session.put(key, encode(message), **qos)
 
 
 class Publisher(Generic[T]):
@@ -66,7 +66,7 @@ class Publisher(Generic[T]):
     def put(self, message: T) -> None:
         """Send one message. Latest-wins never blocks; never-drop blocks only while Zenoh's queue is full."""
         _check_type(self.topic, message)
-        self._publisher.put(bytes(encode(message)))
+        self._publisher.put(encode(message))
         self.sent += 1
 
     @property
@@ -81,8 +81,10 @@ class Publisher(Generic[T]):
             pass  # session already closed
 
 
-def _raw(sample: zenoh.Sample) -> tuple[str, bytes]:
-    return str(sample.key_expr), sample.payload.to_bytes()
+def _keep(sample: zenoh.Sample) -> zenoh.Sample:
+    # Copy nothing on Zenoh's thread: a latest-wins queue drops most frames of a fast stream, and
+    # copying a 2 MB payload here would hold the GIL against the event loop for nothing.
+    return sample
 
 
 class Subscriber(Generic[T]):
@@ -98,11 +100,11 @@ class Subscriber(Generic[T]):
         self.malformed = 0
         if topic.delivery is Delivery.LATEST_WINS:
             self._queue: LatestQueue | BackpressureQueue = LatestQueue(loop, capacity)
-            self._sub = session.declare_subscriber(key, self._queue.handler(_raw))
+            self._sub = session.declare_subscriber(key, self._queue.handler(_keep))
         else:
             queue: BackpressureQueue = BackpressureQueue(loop, capacity)
             self._sub = session.declare_subscriber(key, zenoh.handlers.FifoChannel(capacity))
-            queue.attach(self._sub.handler, _raw, key)
+            queue.attach(self._sub.handler, _keep, key)
             self._queue = queue
 
     @property
@@ -116,12 +118,12 @@ class Subscriber(Generic[T]):
     async def recv_received(self) -> Received[T] | None:
         """The next message with its key, or None once the subscriber is closed."""
         while True:
-            item = await self._queue.get()
-            if item is None:
+            sample = await self._queue.get()
+            if sample is None:
                 return None
-            key, payload = item
+            key = str(sample.key_expr)
             try:
-                return Received(key, decode(payload, self.topic.model))
+                return Received(key, decode(sample.payload.to_bytes(), self.topic.model))
             except DecodeError as exc:
                 self.malformed += 1
                 log.warning("dropped a malformed message", extra={"key": key, "error": str(exc)})

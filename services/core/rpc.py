@@ -9,8 +9,9 @@ from __future__ import annotations
 import asyncio
 import logging
 import time
-from collections.abc import Awaitable, Callable
-from typing import Generic, TypeVar
+import types
+from collections.abc import Awaitable, Callable, Coroutine, Generator
+from typing import Any, Generic, TypeVar
 
 import zenoh
 from pydantic import BaseModel
@@ -34,6 +35,24 @@ Rep = TypeVar("Rep", bound=BaseModel)
 Handler = Callable[[Req], Awaitable[Rep]]
 
 
+@types.coroutine
+def _resume(coro: Coroutine[Any, Any, None], pending: Any) -> Generator[Any, Any, None]:
+    """Continue a coroutine that was started by hand and suspended on `pending`, inside a Task."""
+    while True:
+        try:
+            yield pending  # the Task waits on what the coroutine waits on
+        except BaseException as exc:  # e.g. cancellation: deliver it to the coroutine
+            try:
+                pending = coro.throw(exc)
+            except StopIteration:
+                return
+            continue
+        try:
+            pending = coro.send(None)
+        except StopIteration:
+            return
+
+
 class Responder(Generic[Req, Rep]):
     """Declares a queryable; each query runs `handler` as a task on the event loop."""
 
@@ -43,7 +62,8 @@ class Responder(Generic[Req, Rep]):
             raise ValueError(f"cannot serve a wildcard key {key}: give every placeholder of {query.template}")
         self.query, self.key, self.handler, self.loop, self.service = query, key, handler, loop, service
         self._tasks: set[asyncio.Task] = set()
-        self._queryable = session.declare_queryable(key, zenoh.handlers.Callback(self._on_query))
+        # indirect=False: the callback only hands the query to the loop (see bridge.py)
+        self._queryable = session.declare_queryable(key, zenoh.handlers.Callback(self._on_query, indirect=False))
         self.served = 0
 
     def _on_query(self, zquery: zenoh.Query) -> None:
@@ -55,7 +75,14 @@ class Responder(Generic[Req, Rep]):
             pass  # loop closed: the service is stopping; the caller times out or sees no responder
 
     def _start(self, zquery: zenoh.Query, payload: bytes) -> None:
-        task = self.loop.create_task(self._answer(zquery, payload))
+        # Start the handler eagerly: one that never awaits (health, lookups) answers right here,
+        # without a task and another loop pass (Python 3.11 has no eager task factory).
+        coro = self._answer(zquery, payload)
+        try:
+            pending = coro.send(None)
+        except StopIteration:
+            return
+        task = self.loop.create_task(_resume(coro, pending))
         self._tasks.add(task)
         task.add_done_callback(self._tasks.discard)
 
@@ -68,16 +95,15 @@ class Responder(Generic[Req, Rep]):
             reply = await self.handler(request)
             if not isinstance(reply, self.query.reply):
                 raise InternalError(f"handler returned {type(reply).__name__}, not {self.query.reply.__name__}")
-            zquery.reply(self.key, bytes(encode(reply)))
+            zquery.reply(self.key, encode(reply))
         except ServiceError as exc:
-            zquery.reply_err(bytes(encode(exc.to_reply(self.service))))
+            zquery.reply_err(encode(exc.to_reply(self.service)))
         except asyncio.CancelledError:
-            zquery.reply_err(bytes(encode(ErrorReply(code="cancelled", message="service stopping",
-                                                     service=self.service))))
+            zquery.reply_err(encode(ErrorReply(code="cancelled", message="service stopping", service=self.service)))
             raise
         except Exception as exc:  # a bug in the handler: log it here, answer a typed error there
             log.exception("handler failed", extra={"query": self.query.name})
-            zquery.reply_err(bytes(encode(InternalError(f"{type(exc).__name__}: {exc}").to_reply(self.service))))
+            zquery.reply_err(encode(InternalError(f"{type(exc).__name__}: {exc}").to_reply(self.service)))
         finally:
             self.served += 1
             zquery.drop()
@@ -137,13 +163,17 @@ async def gather(session: zenoh.Session, query: Query[Req, Rep], key: str, reque
     def on_done() -> None:
         loop.call_soon_threadsafe(finish)
 
-    session.get(key, zenoh.handlers.Callback(on_reply, on_done), payload=bytes(encode(request)),
+    # indirect=False: the default starts a Python thread per request (~140 µs); these callbacks only
+    # hand over to the loop.
+    session.get(key, zenoh.handlers.Callback(on_reply, on_done, indirect=False), payload=encode(request),
                 timeout=timeout, consolidation=zenoh.ConsolidationMode.NONE)
+    # Zenoh ends the query itself at `timeout`; this guard only covers a lost finalisation, and is
+    # cheaper than wrapping `done` in asyncio.wait_for on every call.
+    guard = loop.call_later(timeout + 1.0, finish)
     try:
-        # Zenoh ends the query itself at `timeout`; the margin only guards against a lost finalisation.
-        await asyncio.wait_for(done, timeout + 1.0)
-    except TimeoutError:
-        pass
+        await done
+    finally:
+        guard.cancel()
     return [_decode_reply(r, query.reply) for r in replies]
 
 

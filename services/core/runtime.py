@@ -6,7 +6,10 @@ import asyncio
 import logging
 import signal
 import sys
-from collections.abc import Awaitable, Callable
+from collections.abc import Awaitable, Callable, Coroutine
+from typing import Any, TypeVar
+
+import uvloop
 
 from services.core.errors import ServiceError
 from services.core.logging import configure_logging
@@ -16,6 +19,13 @@ from services.core.settings import CoreSettings
 log = logging.getLogger(__name__)
 
 ServiceMain = Callable[[Node], Awaitable[None]]
+T = TypeVar("T")
+
+
+def run_loop(main: Coroutine[Any, Any, T]) -> T:
+    """Run a coroutine on the platform's event loop: uvloop, whose cross-thread wake-ups (every Zenoh
+    sample and reply crosses one) cost less than asyncio's default loop."""
+    return uvloop.run(main)
 STOP_GRACE_S = 1.0
 
 
@@ -55,7 +65,7 @@ def run(service: str, main: ServiceMain, settings: CoreSettings | None = None) -
     settings = settings or CoreSettings()
     configure_logging(service, settings.instance, settings.log_level, settings.log_format)
     try:
-        code = asyncio.run(serve_until_stopped(service, main, settings))
+        code = run_loop(serve_until_stopped(service, main, settings))
     except ServiceError as exc:  # e.g. the router cannot be reached
         log.error(str(exc))
         code = 2
