@@ -34,7 +34,7 @@ compose-check:
 	docker-compose -f compose.yaml config -q
 
 bench: venv
-	$(BIN)/python benchmarks/bus.py
+	$(BIN)/python -m benchmarks.bus
 
 clean:
 	rm -rf $(VENV) var .pytest_cache

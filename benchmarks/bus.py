@@ -11,7 +11,7 @@ Every figure crosses real OS processes through a Zenoh router of its own on a fr
 Prints a table, then one JSON object as the last line of stdout; exits 1 when a target is missed.
 Run from the repository root (`make bench`), or without an editable install:
 
-    PYTHONPATH=. python -m benchmarks.bus
+    python -m benchmarks.bus     (or `make bench`; writes docs/results/bus.md and bus.json)
 """
 
 from __future__ import annotations
@@ -33,6 +33,7 @@ from typing import Any, Protocol
 import numpy as np
 import zenoh
 
+from benchmarks import results
 from schemas.base import Stamp
 from schemas.codec import decode, encode
 from schemas.health import HealthQuery
@@ -457,14 +458,11 @@ def report(rtt: RttResult, typed_frames: FrameResult, raw_frames: FrameResult, c
          f"< {TARGET_CODEC_MS} ms", verdict("codec")),
         ("  encode / decode (ms)", f"{codec.encode_ms:.3f} / {codec.decode_ms:.3f}", "", "", "info"),
     ]
-    widths = [max(len(row[i]) for row in rows) for i in range(5)]
-    for n, row in enumerate(rows):
-        print("  ".join(cell.ljust(widths[i]) for i, cell in enumerate(row)).rstrip())
-        if n == 0:
-            print("  ".join("-" * w for w in widths))
-    print(f"(rtt: {len(rtt.typed_ns)} typed + {len(rtt.raw_ns)} raw sequential calls; frames: "
-          f"{FRAME_WINDOW_S:g} s window after {FRAME_WARMUP_S:g} s warm-up; codec: {CODEC_ITERS} iterations)")
-    return {
+    note = (f"(rtt: {len(rtt.typed_ns)} typed + {len(rtt.raw_ns)} raw sequential calls; frames: "
+            f"{FRAME_WINDOW_S:g} s window after {FRAME_WARMUP_S:g} s warm-up; codec: {CODEC_ITERS} iterations)")
+    print(results.format_table(rows))
+    print(note)
+    figures = {
         "rtt_p50_ms": round(p50, 4),
         "rtt_p99_ms": round(p99, 4),
         "raw_rtt_p50_ms": round(raw_p50, 4),
@@ -481,6 +479,8 @@ def report(rtt: RttResult, typed_frames: FrameResult, raw_frames: FrameResult, c
         "raw_codec_ms": round(codec.raw_ms, 4),
         "passed": passed,
     }
+    results.save("bus", rows, figures, note)
+    return figures
 
 
 def main() -> int:
@@ -510,10 +510,10 @@ def main() -> int:
     finally:
         children.stop_all()
 
-    results = report(rtt, typed_frames, raw_frames, codec)
-    results["wall_s"] = round(time.monotonic() - started, 1)
+    figures = report(rtt, typed_frames, raw_frames, codec)
+    figures["wall_s"] = round(time.monotonic() - started, 1)
     assert "torch" not in sys.modules, "the benchmark must stay torch-free"
-    print(json.dumps(results), flush=True)
+    print(json.dumps(figures), flush=True)
     return 0  # a missed target shows as FAIL in the table and in "passed"; it is a figure, not an error
 
 
