@@ -8,10 +8,11 @@ Every figure crosses real OS processes through a Zenoh router of its own on a fr
    callback subscriber rebuilding the arrays with `np.frombuffer` (same byte count, same QoS);
 3. codec encode+decode of one 640×480 RGB-D frame in-process (median).
 
-Prints a table, then one JSON object as the last line of stdout; exits 1 when a target is missed.
-Run from the repository root (`make bench`), or without an editable install:
+Prints a table, then one JSON object as the last line of stdout, and writes the same figures to
+`docs/results/bus.md` and `bus.json`. A missed target is reported (FAIL, `passed`), not an error.
+Run from the repository root:
 
-    python -m benchmarks.bus     (or `make bench`; writes docs/results/bus.md and bus.json)
+    python -m benchmarks.bus        # or: make bench
 """
 
 from __future__ import annotations
