@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
-import asyncio
 import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering; must precede the first mujoco import
+
+import asyncio
 import signal
 import socket
 import subprocess

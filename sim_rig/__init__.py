@@ -1,0 +1,1 @@
+"""The MuJoCo rig: the world every service runs against when no hardware is attached."""

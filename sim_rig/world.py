@@ -1,0 +1,150 @@
+"""The rig's MuJoCo world: table, fixed RGB-D camera, lights, objects (and the arm, when attached).
+
+`build_spec(scene)` makes the `MjSpec`; `World` owns model and data, steps physics, renders RGB-D and
+reports privileged truth (object poses, labels, hardness) for evaluation and tests only.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from sim_rig.camera import RgbdCamera
+from sim_rig.objects.builder import add_object
+from sim_rig.scene import CameraSpec, Scene
+
+TABLE_HEIGHT_M = 0.75
+TABLE_HALF = (0.55, 0.60, 0.02)  # x, y, thickness (half sizes)
+TABLE_CENTRE = (-0.05, -0.30)
+CAMERA_NAME = "table_cam"
+# RealSense D435 colour stream: fy ≈ 615 px at 640×480 and ≈ 922 px at 1280×720 (≈ 42.6° vertical).
+D435_FY = {"640x480": 615.0, "1280x720": 922.0}
+PHYSICS_DT_S = 0.001
+
+
+def _look_at(position: np.ndarray, target: np.ndarray) -> list[float]:
+    """MuJoCo `xyaxes` for a camera at `position` looking at `target` (it looks along its −z)."""
+    forward = target - position
+    forward /= np.linalg.norm(forward)
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    return [*right.tolist(), *up.tolist()]
+
+
+def camera_fovy_deg(camera: CameraSpec) -> float:
+    return math.degrees(2 * math.atan(camera.size[1] / 2 / D435_FY[camera.resolution]))
+
+
+def build_spec(scene: Scene) -> mujoco.MjSpec:
+    scene = scene.resolve()
+    spec = mujoco.MjSpec()
+    spec.modelname = scene.name
+    spec.option.timestep = PHYSICS_DT_S
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    # Offscreen speed (DESIGN §7): no shadows, no MSAA; buffers big enough for 1280×720.
+    spec.visual.quality.shadowsize = 0
+    spec.visual.quality.offsamples = 0
+    spec.visual.global_.offwidth, spec.visual.global_.offheight = 1280, 720
+    spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
+
+    world = spec.worldbody
+    world.add_light(name="key", pos=[0.3, -0.2, 1.6], dir=[-0.3, -0.2, -1], diffuse=[0.7, 0.7, 0.7],
+                    castshadow=False)
+    world.add_light(name="fill", pos=[-0.8, -1.0, 1.2], dir=[0.6, 0.6, -1], diffuse=[0.3, 0.3, 0.3],
+                    castshadow=False)
+    spec.add_texture(name="wood", type=mujoco.mjtTexture.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_FLAT,
+                     width=256, height=256, rgb1=[0.62, 0.52, 0.40], rgb2=[0.62, 0.52, 0.40],
+                     mark=mujoco.mjtMark.mjMARK_RANDOM, random=0.05, markrgb=[0.55, 0.45, 0.34])
+    table_mat = spec.add_material(name="table_mat", texrepeat=[4, 4])
+    table_mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "wood"
+    world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[3, 3, 0.1],
+                   pos=[0, 0, -TABLE_HEIGHT_M], rgba=[0.3, 0.3, 0.32, 1])
+    world.add_geom(name="table", type=mujoco.mjtGeom.mjGEOM_BOX, size=list(TABLE_HALF),
+                   pos=[TABLE_CENTRE[0], TABLE_CENTRE[1], -TABLE_HALF[2]], material="table_mat")
+    cam = scene.camera
+    world.add_camera(name=CAMERA_NAME, pos=list(cam.position),
+                     xyaxes=_look_at(np.array(cam.position, float), np.array(cam.target, float)),
+                     fovy=camera_fovy_deg(cam))
+    for obj in scene.objects:
+        add_object(spec, obj)
+    return spec
+
+
+@dataclass(frozen=True)
+class ObjectTruth:
+    name: str
+    kind: str
+    ripeness: str | None
+    shore00: float
+    position: tuple[float, float, float]
+    quat: tuple[float, float, float, float]
+
+
+class World:
+    """Model + data of one scene. Not thread-safe: one owner steps, renders and reads it."""
+
+    def __init__(self, scene: Scene) -> None:
+        self.scene = scene.resolve()
+        self.spec = build_spec(self.scene)
+        self.model = self.spec.compile()
+        self.data = mujoco.MjData(self.model)
+        mujoco.mj_forward(self.model, self.data)
+        self._camera: RgbdCamera | None = None
+        self._rng = np.random.default_rng(self.scene.seed)
+
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
+
+    def step(self, seconds: float) -> None:
+        for _ in range(max(1, round(seconds / self.model.opt.timestep))):
+            mujoco.mj_step(self.model, self.data)
+
+    def settle(self, seconds: float = 0.5) -> None:
+        """Let objects come to rest on the table."""
+        self.step(seconds)
+
+    # --- camera --------------------------------------------------------------------------------
+    def render_rgbd(self, noise: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        """Colour (H×W×3 uint8) and metric depth along the optical axis (H×W float32, 0 = no reading)."""
+        if self._camera is None:
+            width, height = self.scene.camera.size
+            self._camera = RgbdCamera(self.model, CAMERA_NAME, width, height)
+        rgb, depth = self._camera.render(self.data)
+        if noise:
+            depth = self._depth_noise(depth)
+        return rgb, depth
+
+    def _depth_noise(self, depth: np.ndarray) -> np.ndarray:
+        """RealSense-like: σ_z ∝ z², and holes where depth jumps (object edges)."""
+        sigma = self.scene.camera.depth_noise_at_1m_m * depth**2
+        noisy = depth + self._rng.standard_normal(depth.shape, dtype=np.float32) * sigma
+        jump = np.zeros_like(depth, dtype=bool)
+        jump[:, 1:] |= np.abs(np.diff(depth, axis=1)) > 0.02
+        jump[1:, :] |= np.abs(np.diff(depth, axis=0)) > 0.02
+        noisy[jump & (self._rng.random(depth.shape) < 0.7)] = 0.0
+        return noisy.astype(np.float32)
+
+    def intrinsics(self) -> tuple[float, float, float, float]:
+        """(fx, fy, cx, cy) of the table camera in pixels."""
+        width, height = self.scene.camera.size
+        fy = D435_FY[self.scene.camera.resolution]
+        return fy, fy, width / 2, height / 2
+
+    # --- privileged truth ----------------------------------------------------------------------
+    def truth(self) -> list[ObjectTruth]:
+        out = []
+        for obj in self.scene.objects:
+            body = self.model.body(obj.name)
+            out.append(ObjectTruth(obj.name, obj.kind, obj.ripeness, float(obj.shore00),
+                                   tuple(self.data.xpos[body.id].tolist()), tuple(self.data.xquat[body.id].tolist())))
+        return out
+
+    def close(self) -> None:
+        if self._camera is not None:
+            self._camera.close()
+            self._camera = None

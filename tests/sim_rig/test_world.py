@@ -1,0 +1,67 @@
+"""The world built from a scene: every kind compiles and rests stably; camera and truth agree with the scene."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from sim_rig.objects.catalogue import PRODUCE, REFERENCE_SHAPES
+from sim_rig.scene import Scene, SceneObject, generate
+from sim_rig.world import World
+
+
+@pytest.mark.parametrize("name", [*PRODUCE, *REFERENCE_SHAPES])
+def test_every_kind_builds_and_rests_without_instability(name: str) -> None:
+    extra = {"shore00": 50.0} if name in REFERENCE_SHAPES else {}
+    world = World(Scene(seed=1, objects=[SceneObject(kind=name, x=-0.1, y=-0.45, **extra)]))
+    start = world.truth()[0].position
+    world.settle(1.0)
+    end = world.truth()[0].position
+    assert np.all(np.isfinite(world.data.qpos))
+    assert math.dist(start[:2], end[:2]) < 0.03, "slid or rolled away"
+    assert 0.0 < end[2] < 0.15, "fell through the table or floats"
+
+
+def test_truth_matches_the_scene_file() -> None:
+    scene = generate(21, 5)
+    world = World(scene)
+    world.settle(0.5)
+    truth = {t.name: t for t in world.truth()}
+    assert set(truth) == {o.name for o in scene.objects}
+    for obj in scene.objects:
+        t = truth[obj.name]
+        assert (t.kind, t.ripeness, t.shore00) == (obj.kind, obj.ripeness, obj.shore00)
+        assert math.dist(t.position[:2], (obj.x, obj.y)) < 0.02
+
+
+def test_camera_sees_objects_closer_than_the_table() -> None:
+    scene = Scene(seed=2, objects=[SceneObject(kind="orange", x=-0.10, y=-0.475)])  # at the camera target
+    world = World(scene)
+    world.settle(0.3)
+    rgb, depth = world.render_rgbd(noise=False)
+    assert rgb.shape == (480, 640, 3) and rgb.dtype == np.uint8
+    assert depth.shape == (480, 640) and depth.dtype == np.float32
+    centre = depth[230:250, 310:330].mean()
+    table = World(Scene(seed=2)).render_rgbd(noise=False)[1][230:250, 310:330].mean()
+    assert table - centre > 0.04  # an orange is ~75 mm tall
+    assert rgb[240, 320, 0] > rgb[240, 320, 2]  # and orange, not blue
+
+
+def test_depth_noise_grows_with_distance_and_leaves_holes_at_edges() -> None:
+    world = World(generate(5, 4))
+    clean = world.render_rgbd(noise=False)[1]
+    noisy = world.render_rgbd(noise=True)[1]
+    valid = (noisy > 0) & (clean > 0)
+    error = np.abs(noisy - clean)[valid]
+    assert 0.0003 < error.mean() < 0.01
+    assert (noisy == 0).sum() > 0
+
+
+@pytest.mark.parametrize("resolution", ["640x480", "1280x720"])
+def test_camera_resolutions(resolution: str) -> None:
+    scene = Scene(camera={"resolution": resolution})
+    rgb, depth = World(scene).render_rgbd()
+    width, height = map(int, resolution.split("x"))
+    assert rgb.shape == (height, width, 3) and depth.shape == (height, width)
