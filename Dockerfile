@@ -17,6 +17,7 @@ COPY pyproject.toml constraints.txt README.md ./
 COPY schemas ./schemas
 COPY services ./services
 COPY gateway ./gateway
+COPY sim_rig ./sim_rig
 RUN pip install -c constraints.txt .
 
 RUN useradd --create-home tactex && mkdir -p /app/var && chown tactex /app/var

@@ -26,6 +26,19 @@ services:
       timeout: 3s
       retries: 10
 
+  rig:
+    <<: *tactex-service
+    command: ["python", "-m", "sim_rig"]
+    environment:
+      <<: *tactex-env
+      TACTEX_RIG_SCENE: fruit_market
+      TACTEX_RIG_MODE: realtime
+    healthcheck:
+      test: ["CMD", "tactex", "health-check", "rig"]
+      interval: 5s
+      timeout: 5s
+      retries: 10
+
   orchestrator:
     <<: *tactex-service
     command: ["python", "-m", "services.orchestrator"]
@@ -59,7 +72,7 @@ services:
       <<: *tactex-env
       TACTEX_GATEWAY_HOST: 0.0.0.0
       TACTEX_GATEWAY_PORT: "8000"
-      TACTEX_GATEWAY_EXPECTED_SERVICES: orchestrator,safety
+      TACTEX_GATEWAY_EXPECTED_SERVICES: rig,orchestrator,safety
     ports:
       - "8000:8000"
     depends_on:

@@ -5,7 +5,7 @@ Every message the platform carries is a pydantic model here; every key is declar
 regenerated with `tactex schemas dump`.
 """
 
-from schemas import analysis, arm, base, errors, hardness, health, jobs, perception, sensors, topics
+from schemas import analysis, arm, base, errors, hardness, health, jobs, perception, rig, sensors, topics
 from schemas.codec import DecodeError, decode, encode
 
 __all__ = [
@@ -20,6 +20,7 @@ __all__ = [
     "health",
     "jobs",
     "perception",
+    "rig",
     "sensors",
     "topics",
 ]

@@ -21,6 +21,7 @@ from schemas.hardness import HardnessRequest, HardnessResult
 from schemas.health import HealthQuery, ServiceHealth
 from schemas.jobs import JobEvent, JobList, JobListQuery, JobQuery, JobStatus, JobSubmitted
 from schemas.perception import ContactState, Detections, DetectRequest
+from schemas.rig import RigClock, SceneInfo, SceneList, SceneListQuery, SceneLoad, SceneReset, Truth, TruthQuery
 from schemas.sensors import AudioChunk, DepthFilterRequest, RgbdFrame, ScaleReading, TactileFrame, Wrench
 
 T = TypeVar("T", bound=BaseModel)
@@ -107,6 +108,12 @@ DETECTIONS = Topic("segmentation.detections", "tactex/{robot}/segmentation/{came
 JOB_EVENTS = Topic("jobs.events", "tactex/{robot}/orchestrator/jobs/{job}/events", JobEvent, N,
                    "progress of one job, seq without gaps")
 
+# rig device streams (the sim backends of services/sensors and services/arm read these)
+RIG_CAMERA = Topic("rig.camera", "tactex/{robot}/rig/camera/{camera}/rgbd", RgbdFrame, L, "rendered RGB-D")
+RIG_CLOCK = Topic("rig.clock", "tactex/{robot}/rig/clock", RigClock, L, "simulated time")
+RIG_TRUTH = Topic("rig.truth", "tactex/{robot}/rig/truth/objects", Truth, L,
+                  "privileged: object poses, labels, hardness (evaluation and tests only)")
+
 # --- queries -----------------------------------------------------------------------------------------
 HEALTH = Query("health", "tactex/{robot}/health/{service}/{instance}", HealthQuery, ServiceHealth,
                "every service instance answers", timeout_s=1.0)
@@ -128,6 +135,15 @@ JOB_GET = Query("jobs.get", "tactex/{robot}/orchestrator/jobs/get", JobQuery, Jo
 JOB_CANCEL = Query("jobs.cancel", "tactex/{robot}/orchestrator/jobs/cancel", JobQuery, JobStatus,
                    "cancel a queued or running job")
 JOB_LIST = Query("jobs.list", "tactex/{robot}/orchestrator/jobs/list", JobListQuery, JobList, "recent jobs")
+
+RIG_SCENE_LOAD = Query("rig.scene.load", "tactex/{robot}/rig/scene/load", SceneLoad, SceneInfo,
+                       "load a shipped, written or generated scene", timeout_s=30.0)
+RIG_SCENE_RESET = Query("rig.scene.reset", "tactex/{robot}/rig/scene/reset", SceneReset, SceneInfo,
+                        "back to the scene's start", timeout_s=30.0)
+RIG_SCENE_LIST = Query("rig.scene.list", "tactex/{robot}/rig/scene/list", SceneListQuery, SceneList,
+                       "shipped scene names")
+RIG_TRUTH_GET = Query("rig.truth.get", "tactex/{robot}/rig/truth/get", TruthQuery, Truth,
+                      "privileged truth now (evaluation and tests only)")
 
 # Liveliness tokens live under a verbatim `@alive` chunk: `tactex/**` does not match them (DESIGN §7).
 ALIVE_TEMPLATE = "tactex/{robot}/@alive/{service}/{instance}"

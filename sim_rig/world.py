@@ -129,6 +129,15 @@ class World:
         noisy[jump & (self._rng.random(depth.shape) < 0.7)] = 0.0
         return noisy.astype(np.float32)
 
+    def camera_truth(self) -> np.ndarray:
+        """base_T_camera (4×4, OpenCV camera axes: x right, y down, z forward). Privileged."""
+        cam = self.model.camera(CAMERA_NAME)
+        transform = np.eye(4)
+        # MuJoCo cameras look along −z with y up; OpenCV's look along +z with y down.
+        transform[:3, :3] = self.data.cam_xmat[cam.id].reshape(3, 3) @ np.diag([1.0, -1.0, -1.0])
+        transform[:3, 3] = self.data.cam_xpos[cam.id]
+        return transform
+
     def intrinsics(self) -> tuple[float, float, float, float]:
         """(fx, fy, cx, cy) of the table camera in pixels."""
         width, height = self.scene.camera.size

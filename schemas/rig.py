@@ -1,0 +1,84 @@
+"""The rig's own interface (DESIGN §4): scene control, the simulated clock, and privileged truth.
+
+Device streams from the rig (camera, tactile, audio, scale, wrench, arm state) reuse the sensor and
+arm models under `tactex/<robot>/rig/...` keys; the drivers in services/sensors and services/arm turn
+them into the canonical topics. Truth lives under `rig/truth/**`: evaluation and tests only.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from schemas.base import Message, Pose, Stamp
+
+
+class GenerateScene(Message):
+    seed: int = 0
+    n_objects: int = Field(3, ge=1, le=20)
+    kinds: list[str] = Field(default_factory=list, description="empty: any produce kind")
+    reference_fraction: float = Field(0.0, ge=0.0, le=1.0)
+
+
+class SceneLoad(Message):
+    """Exactly one of: a shipped scene by name, a scene file's text (YAML or JSON), or a generator call."""
+
+    name: str | None = None
+    text: str | None = None
+    generate: GenerateScene | None = None
+
+    @model_validator(mode="after")
+    def _one(self) -> SceneLoad:
+        given = [v for v in (self.name, self.text, self.generate) if v is not None]
+        if len(given) != 1:
+            raise ValueError("give exactly one of name, text, generate")
+        return self
+
+
+class SceneReset(Message):
+    """Reload the current scene from its file: objects back at their start poses, time back to 0."""
+
+
+class SceneInfo(Message):
+    name: str
+    seed: int
+    objects: list[str]
+    sim_time_s: float
+    mujoco_version: str
+    scene_yaml: str = Field(description="the resolved scene: complete, reproducible")
+
+
+class SceneList(Message):
+    scenes: list[str]
+
+
+class SceneListQuery(Message):
+    pass
+
+
+class RigClock(Message):
+    """The simulated clock; every rig timestamp is in this time."""
+
+    stamp: Stamp
+    sim_time_s: float
+    mode: Literal["realtime", "fast"]
+    real_time_factor: float = Field(description="simulated seconds per wall second, measured")
+
+
+class TruthObject(Message):
+    name: str
+    kind: str
+    ripeness: str | None
+    shore00: float
+    pose: Pose
+
+
+class Truth(Message):
+    stamp: Stamp
+    scene: str
+    objects: list[TruthObject]
+
+
+class TruthQuery(Message):
+    pass

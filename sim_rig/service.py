@@ -1,0 +1,56 @@
+"""The rig service loop: step physics on the simulated clock and publish what the devices would see."""
+
+from __future__ import annotations
+
+import asyncio
+
+from schemas.rig import RigClock, TruthQuery
+from schemas.topics import (
+    RIG_CAMERA,
+    RIG_CLOCK,
+    RIG_SCENE_LIST,
+    RIG_SCENE_LOAD,
+    RIG_SCENE_RESET,
+    RIG_TRUTH,
+    RIG_TRUTH_GET,
+)
+from services.core import Node
+from sim_rig.rig import Rig, due
+from sim_rig.settings import RigSettings
+
+
+async def main(node: Node, settings: RigSettings | None = None) -> None:
+    settings = settings or RigSettings()
+    rig = Rig(settings)
+
+    async def truth_now(_: TruthQuery):  # noqa: ANN202 - the reply type is the query's
+        return rig.truth()
+
+    node.serve(RIG_SCENE_LOAD, rig.load)
+    node.serve(RIG_SCENE_RESET, rig.reset)
+    node.serve(RIG_SCENE_LIST, rig.list)
+    node.serve(RIG_TRUTH_GET, truth_now)
+    camera = node.publisher(RIG_CAMERA, camera=settings.camera)
+    clock = node.publisher(RIG_CLOCK)
+    truth = node.publisher(RIG_TRUTH)
+    node.set_health_check(lambda: ("ok", {"scene": rig.world.scene.name, "sim_time_s": round(rig.world.time, 3),
+                                          "mode": settings.mode, "rtf": round(rig.real_time_factor(), 2)}))
+    last: dict[str, float | None] = {"camera": None, "clock": None, "truth": None}
+    world = rig.world
+    while True:
+        if rig.world is not world:  # a scene was loaded: streams start over on the new clock
+            world, last = rig.world, dict.fromkeys(last)
+        world.step(settings.control_dt_s)
+        now = world.time
+        if due(now, last["camera"], settings.camera_hz):
+            camera.put(rig.camera_frame())
+            last["camera"] = now
+        if due(now, last["clock"], settings.clock_hz):
+            clock.put(RigClock(stamp=rig.stamp(), sim_time_s=now, mode=settings.mode,
+                               real_time_factor=rig.real_time_factor()))
+            last["clock"] = now
+        if due(now, last["truth"], settings.truth_hz):
+            truth.put(rig.truth())
+            last["truth"] = now
+        # realtime: wait for the wall clock; fast: only yield so requests are answered between ticks
+        await asyncio.sleep(max(rig.wall_lead_s(), 0.0) if settings.mode == "realtime" else 0)
