@@ -110,6 +110,7 @@ JOB_EVENTS = Topic("jobs.events", "tactex/{robot}/orchestrator/jobs/{job}/events
 
 # rig device streams (the sim backends of services/sensors and services/arm read these)
 RIG_CAMERA = Topic("rig.camera", "tactex/{robot}/rig/camera/{camera}/rgbd", RgbdFrame, L, "rendered RGB-D")
+RIG_SCALE = Topic("rig.scale", "tactex/{robot}/rig/scale/{scale}/reading", ScaleReading, L, "simulated scale")
 RIG_CLOCK = Topic("rig.clock", "tactex/{robot}/rig/clock", RigClock, L, "simulated time")
 RIG_TRUTH = Topic("rig.truth", "tactex/{robot}/rig/truth/objects", Truth, L,
                   "privileged: object poses, labels, hardness (evaluation and tests only)")

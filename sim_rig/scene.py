@@ -58,6 +58,16 @@ class CameraSpec(_Model):
         return int(w), int(h)
 
 
+class ScaleSpec(_Model):
+    """A kitchen scale on the table: a platform whose load is measured (grams, 0.1 g steps)."""
+
+    x: float = 0.2
+    y: float = -0.45
+    half_size_m: float = Field(0.07, gt=0)
+    resolution_g: float = Field(0.1, gt=0)
+    noise_g: float = Field(0.05, ge=0)
+
+
 class SceneObject(_Model):
     name: str = ""
     kind: str
@@ -100,6 +110,7 @@ class Scene(_Model):
     seed: int = 0
     workspace: Workspace = Field(default_factory=Workspace)
     camera: CameraSpec = Field(default_factory=CameraSpec)
+    scale: ScaleSpec | None = None
     objects: list[SceneObject] = Field(default_factory=list)
 
     def resolve(self) -> Scene:

@@ -5,9 +5,11 @@ from __future__ import annotations
 import asyncio
 
 from schemas.rig import RigClock, TruthQuery
+from schemas.sensors import ScaleReading
 from schemas.topics import (
     RIG_CAMERA,
     RIG_CLOCK,
+    RIG_SCALE,
     RIG_SCENE_LIST,
     RIG_SCENE_LOAD,
     RIG_SCENE_RESET,
@@ -33,9 +35,10 @@ async def main(node: Node, settings: RigSettings | None = None) -> None:
     camera = node.publisher(RIG_CAMERA, camera=settings.camera)
     clock = node.publisher(RIG_CLOCK)
     truth = node.publisher(RIG_TRUTH)
+    scale = node.publisher(RIG_SCALE, scale="table")
     node.set_health_check(lambda: ("ok", {"scene": rig.world.scene.name, "sim_time_s": round(rig.world.time, 3),
                                           "mode": settings.mode, "rtf": round(rig.real_time_factor(), 2)}))
-    last: dict[str, float | None] = {"camera": None, "clock": None, "truth": None}
+    last: dict[str, float | None] = {"camera": None, "clock": None, "truth": None, "scale": None}
     world = rig.world
     while True:
         if rig.world is not world:  # a scene was loaded: streams start over on the new clock
@@ -49,6 +52,9 @@ async def main(node: Node, settings: RigSettings | None = None) -> None:
             clock.put(RigClock(stamp=rig.stamp(), sim_time_s=now, mode=settings.mode,
                                real_time_factor=rig.real_time_factor()))
             last["clock"] = now
+        if world.scene.scale is not None and due(now, last["scale"], settings.scale_hz):
+            scale.put(ScaleReading(stamp=rig.stamp("scale"), scale="table", grams=world.scale_grams()))
+            last["scale"] = now
         if due(now, last["truth"], settings.truth_hz):
             truth.put(rig.truth())
             last["truth"] = now

@@ -20,4 +20,5 @@ class RigSettings(BaseSettings):
     camera_hz: float = Field(30.0, gt=0)
     clock_hz: float = Field(10.0, gt=0)
     truth_hz: float = Field(2.0, gt=0)
+    scale_hz: float = Field(10.0, gt=0)
     camera: str = "table"

@@ -14,7 +14,7 @@ import numpy as np
 
 from sim_rig.camera import RgbdCamera
 from sim_rig.objects.builder import add_object
-from sim_rig.scene import CameraSpec, Scene
+from sim_rig.scene import CameraSpec, ScaleSpec, Scene
 
 TABLE_HEIGHT_M = 0.75
 TABLE_HALF = (0.55, 0.60, 0.02)  # x, y, thickness (half sizes)
@@ -69,9 +69,26 @@ def build_spec(scene: Scene) -> mujoco.MjSpec:
     world.add_camera(name=CAMERA_NAME, pos=list(cam.position),
                      xyaxes=_look_at(np.array(cam.position, float), np.array(cam.target, float)),
                      fovy=camera_fovy_deg(cam))
+    if scene.scale is not None:
+        _add_scale(spec, scene.scale)
     for obj in scene.objects:
         add_object(spec, obj)
     return spec
+
+
+SCALE_HALF_HEIGHT_M = 0.008
+
+
+def _add_scale(spec: mujoco.MjSpec, scale: ScaleSpec) -> None:
+    """A platform welded to the world (no joint): MuJoCo's `force` sensor at its site then reads the
+    support force the table gives it, i.e. the platform's weight plus whatever rests on it."""
+    body = spec.worldbody.add_body(name="scale", pos=[scale.x, scale.y, SCALE_HALF_HEIGHT_M])
+    body.add_geom(name="scale_platform", type=mujoco.mjtGeom.mjGEOM_BOX,
+                  size=[scale.half_size_m, scale.half_size_m, SCALE_HALF_HEIGHT_M], rgba=[0.85, 0.85, 0.88, 1],
+                  mass=0.3)
+    body.add_site(name="scale_site", pos=[0, 0, -SCALE_HALF_HEIGHT_M])
+    spec.add_sensor(name="scale_force", type=mujoco.mjtSensor.mjSENS_FORCE, objtype=mujoco.mjtObj.mjOBJ_SITE,
+                    objname="scale_site")
 
 
 @dataclass(frozen=True)
@@ -128,6 +145,20 @@ class World:
         jump[1:, :] |= np.abs(np.diff(depth, axis=0)) > 0.02
         noisy[jump & (self._rng.random(depth.shape) < 0.7)] = 0.0
         return noisy.astype(np.float32)
+
+    def scale_grams(self) -> float:
+        """The scale's reading: load on the platform in grams, tared, noisy and quantised like a real one."""
+        spec = self.scene.scale
+        if spec is None:
+            raise LookupError("this scene has no scale")
+        sensor = self.model.sensor("scale_force")
+        force = self.data.sensordata[sensor.adr[0]: sensor.adr[0] + 3]
+        platform = self.model.body("scale")
+        tare = float(self.model.body_subtreemass[platform.id]) * -self.model.opt.gravity[2]
+        # The sensor reports the force on the platform in the site frame; its weight pulls along −z.
+        grams = (abs(float(force[2])) - tare) / 9.81 * 1000.0
+        grams += float(self._rng.normal(0.0, spec.noise_g))
+        return round(round(grams / spec.resolution_g) * spec.resolution_g, 6)
 
     def camera_truth(self) -> np.ndarray:
         """base_T_camera (4×4, OpenCV camera axes: x right, y down, z forward). Privileged."""

@@ -4,11 +4,15 @@ from __future__ import annotations
 
 import json
 import sys
+from pathlib import Path
+from typing import Annotated
 
 import typer
 
 from services.cli import bus_commands, schema_commands
 from services.core.runtime import run_loop
+
+TOPICS_START, TOPICS_END = "<!-- topics:start -->", "<!-- topics:end -->"
 
 app = typer.Typer(help="TactEx platform: robot software that sees, hears and feels.", no_args_is_help=True,
                   add_completion=False, pretty_exceptions_enable=False)
@@ -36,7 +40,7 @@ def router() -> None:
 
 
 @app.command()
-def status(as_json: bool = typer.Option(False, "--json", help="print JSON instead of a table")) -> None:
+def status(as_json: Annotated[bool, typer.Option("--json", help="print JSON instead of a table")] = False) -> None:
     """List the live services from Zenoh liveliness, with each instance's health."""
     rows = run_loop(bus_commands.live_services())
     if as_json:
@@ -59,13 +63,19 @@ def health_check(service: str, timeout: float = 2.0) -> None:
 
 
 @app.command()
-def topics() -> None:
+def topics(write: Annotated[Path | None, typer.Option(help="rewrite the tables between the topics markers")] = None,
+           ) -> None:
     """Print every topic and query of the registry as markdown tables (as in the README)."""
-    print(bus_commands.topic_table())
+    if write is None:
+        print(bus_commands.topic_table())
+        return
+    text = write.read_text()
+    start, end = text.index(TOPICS_START) + len(TOPICS_START), text.index(TOPICS_END)
+    write.write_text(text[:start] + "\n" + bus_commands.topic_table() + "\n" + text[end:])
 
 
 @app.command()
-def analyze(text: str, timeout: float = typer.Option(600.0, help="seconds to wait for the answer")) -> None:
+def analyze(text: str, timeout: Annotated[float, typer.Option(help="seconds to wait for the answer")] = 600.0) -> None:
     """Ask a question ("which banana is ripest?"), follow the job and print the answer."""
     code = run_loop(bus_commands.analyze(text, timeout))
     sys.exit(code)

@@ -65,3 +65,19 @@ def test_camera_resolutions(resolution: str) -> None:
     rgb, depth = World(scene).render_rgbd()
     width, height = map(int, resolution.split("x"))
     assert rgb.shape == (height, width, 3) and depth.shape == (height, width)
+
+
+def test_scale_weighs_what_rests_on_it() -> None:
+    from sim_rig.scene import ScaleSpec
+
+    scene = Scene(scale=ScaleSpec(x=0.0, y=-0.45, noise_g=0.0),
+                  objects=[SceneObject(kind="cube", shore00=80, length_mm=30, x=0.0, y=-0.45)])
+    world = World(scene)
+    world.settle(1.0)
+    cube_g = world.model.body("cube_0").mass[0] * 1000
+    assert abs(world.scale_grams() - cube_g) < 0.5
+    empty = World(Scene(scale=ScaleSpec(x=0.0, y=-0.45, noise_g=0.0)))
+    empty.settle(0.5)
+    assert abs(empty.scale_grams()) < 0.2
+    with pytest.raises(LookupError):
+        World(Scene()).scale_grams()
