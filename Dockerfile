@@ -20,6 +20,8 @@ COPY gateway ./gateway
 COPY sim_rig ./sim_rig
 RUN pip install -c constraints.txt .
 
-RUN useradd --create-home tactex && mkdir -p /app/var && chown tactex /app/var
+# The job store's volume mounts here; it must exist and belong to the service user before Docker
+# creates the named volume from it.
+RUN useradd --create-home tactex && mkdir -p /app/var/orchestrator /app/var/log && chown -R tactex /app/var
 USER tactex
 CMD ["tactex", "--help"]

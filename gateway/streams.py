@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import re
+
 import cv2
 import numpy as np
 from pydantic import BaseModel
 
+from schemas.base import KEY_CHUNK
 from schemas.topics import TOPICS, Delivery, Topic
 
 
@@ -14,8 +17,10 @@ class UnknownStream(LookupError):
 
 
 def streamable_topics() -> dict[str, Topic]:
-    """Every latest-wins topic can be watched live; commands and events have their own routes."""
-    return {name: t for name, t in TOPICS.items() if t.delivery is Delivery.LATEST_WINS}
+    """Every latest-wins topic can be watched live, except privileged rig truth (DESIGN §4: evaluation
+    and tests only); commands and events have their own routes."""
+    return {name: t for name, t in TOPICS.items()
+            if t.delivery is Delivery.LATEST_WINS and "/truth/" not in t.template}
 
 
 def resolve(stream: str, params: dict[str, str]) -> tuple[Topic, dict[str, str]]:
@@ -25,6 +30,9 @@ def resolve(stream: str, params: dict[str, str]) -> tuple[Topic, dict[str, str]]
     unknown = set(params) - set(topic.params)
     if unknown:
         raise UnknownStream(f"{stream} takes {topic.params}, not {sorted(unknown)}")
+    bad = {k: v for k, v in params.items() if not re.match(KEY_CHUNK, v)}
+    if bad:  # also refuses "*": one socket relays one stream
+        raise UnknownStream(f"{bad} must be single names (letters, digits, _ - .)")
     return topic, params
 
 

@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import Field
 
-from schemas.base import Message, Vector3
+from schemas.base import KEY_CHUNK, Message, Vector3
 
 Property = Literal["hardness", "softness", "ripeness"]
 Intent = Literal["single", "most", "several", "all"]
@@ -16,8 +16,7 @@ class AnalysisRequest(Message):
     """What `/analyze` accepts."""
 
     text: str = Field(min_length=1, max_length=2000, description="the question in plain language")
-    camera: str = "table"
-    robot_id: str | None = Field(None, description="defaults to the gateway's robot")
+    camera: str = Field("table", pattern=KEY_CHUNK, description="which camera looks for the objects")
 
 
 class PlannedObject(Message):

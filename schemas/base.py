@@ -10,6 +10,8 @@ from pydantic import BaseModel, ConfigDict, Field, GetCoreSchemaHandler, GetJson
 from pydantic.json_schema import JsonSchemaValue
 from pydantic_core import core_schema
 
+KEY_CHUNK = r"^[A-Za-z0-9_\-.]+$"  # one Zenoh key chunk: no "/", no wildcards, not verbatim ("@")
+
 
 class Message(BaseModel):
     """Base of every wire message: strict about unknown fields so typos fail loudly."""

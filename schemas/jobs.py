@@ -8,7 +8,7 @@ from typing import Any, Literal
 from pydantic import Field
 
 from schemas.analysis import AnalysisAnswer, AnalysisRequest
-from schemas.base import Message
+from schemas.base import KEY_CHUNK, Message
 
 JobState = Literal["queued", "running", "succeeded", "failed", "cancelled"]
 TERMINAL_STATES: frozenset[str] = frozenset({"succeeded", "failed", "cancelled"})
@@ -50,7 +50,7 @@ class JobSubmitted(Message):
 
 
 class JobQuery(Message):
-    job_id: str = Field(min_length=1)
+    job_id: str = Field(pattern=KEY_CHUNK)
 
 
 class JobListQuery(Message):

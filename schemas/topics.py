@@ -17,6 +17,7 @@ from pydantic import BaseModel
 
 from schemas.analysis import AnalysisAnswer, AnalysisPlan, AnalysisRequest, AnswerRequest
 from schemas.arm import ArmCommandRequest, ArmResult, ArmState, EStop
+from schemas.base import KEY_CHUNK
 from schemas.hardness import HardnessRequest, HardnessResult
 from schemas.health import HealthQuery, ServiceHealth
 from schemas.jobs import JobEvent, JobList, JobListQuery, JobQuery, JobStatus, JobSubmitted
@@ -28,7 +29,7 @@ T = TypeVar("T", bound=BaseModel)
 Req = TypeVar("Req", bound=BaseModel)
 Rep = TypeVar("Rep", bound=BaseModel)
 
-_CHUNK = re.compile(r"^[A-Za-z0-9_\-.]+$")
+_CHUNK = re.compile(KEY_CHUNK)
 
 
 class Delivery(StrEnum):

@@ -8,3 +8,8 @@ from tests.conftest import ROOT
 
 def test_readme_lists_every_topic_and_query() -> None:
     assert topic_table() in (ROOT / "README.md").read_text()
+
+
+def test_readme_shows_the_example_service_as_it_is() -> None:
+    code = (ROOT / "services" / "safety" / "service.py").read_text()
+    assert code[code.index("import time"):] in (ROOT / "README.md").read_text()

@@ -7,10 +7,12 @@ from typing import Annotated
 from fastapi import APIRouter, Query, Response, WebSocket, WebSocketDisconnect, status
 
 from gateway.deps import MonitorDep, NodeDep, WsNodeDep
+from gateway.ws import reject, until_disconnect
 from schemas.analysis import AnalysisRequest
 from schemas.jobs import TERMINAL_STATES, JobList, JobListQuery, JobQuery, JobStatus, JobSubmitted
 from schemas.topics import JOB_CANCEL, JOB_EVENTS, JOB_GET, JOB_LIST, JOB_SUBMIT
 from services.core import ServiceError, ServiceUnavailable
+from services.core.bridge import SubscriberOverrun
 
 router = APIRouter(tags=["jobs"])
 
@@ -49,19 +51,28 @@ async def job_events(websocket: WebSocket, job_id: str, node: WsNodeDep) -> None
 
     Subscribing before reading the status means no event falls between the two.
     """
-    await websocket.accept()
-    events = node.subscribe(JOB_EVENTS, job=job_id)
     try:
+        query = JobQuery(job_id=job_id)
+    except ValueError as exc:
+        await reject(websocket, "bad_request", f"not a job id: {exc}")
+        return
+    await websocket.accept()
+    events = node.subscribe(JOB_EVENTS, job=query.job_id)
+
+    async def relay() -> None:
         try:
-            job = await node.call(JOB_GET, JobQuery(job_id=job_id))
+            job = await node.call(JOB_GET, query)
         except ServiceError as exc:
-            await websocket.send_json({"type": "error", "code": exc.code, "message": str(exc)})
-            await websocket.close(code=1011 if exc.code != "not_found" else 1008)
+            await reject(websocket, exc.code, str(exc))
             return
         await websocket.send_text('{"type":"status","job":' + job.model_dump_json() + "}")
         last_seq, state = job.last_event_seq, job.state
         while state not in TERMINAL_STATES:
-            event = await events.recv()
+            try:
+                event = await events.recv()
+            except SubscriberOverrun as exc:  # fell behind: the client re-reads the status
+                await reject(websocket, "conflict", str(exc))
+                return
             if event is None:
                 break
             if event.seq <= last_seq:
@@ -69,6 +80,9 @@ async def job_events(websocket: WebSocket, job_id: str, node: WsNodeDep) -> None
             last_seq, state = event.seq, event.state
             await websocket.send_text('{"type":"event","event":' + event.model_dump_json() + "}")
         await websocket.close()
+
+    try:
+        await until_disconnect(websocket, relay())
     except WebSocketDisconnect:
         pass
     finally:

@@ -9,12 +9,14 @@ bus never waits for it.
 from __future__ import annotations
 
 import asyncio
+import math
 import time
 
-from fastapi import APIRouter, WebSocket
+from fastapi import APIRouter, WebSocket, WebSocketDisconnect
 
 from gateway.deps import WsNodeDep, WsSettingsDep
 from gateway.streams import UnknownStream, image_field, resolve, streamable_topics, to_jpeg
+from gateway.ws import reject, until_disconnect
 
 router = APIRouter(tags=["streams"])
 
@@ -33,16 +35,14 @@ async def stream(websocket: WebSocket, stream: str, node: WsNodeDep, settings: W
     try:
         max_hz = min(float(query.get("max_hz", settings.stream_max_hz)), settings.stream_max_hz)
         quality = int(query.get("quality", settings.jpeg_quality))
-        if max_hz <= 0 or not 10 <= quality <= 100:
-            raise ValueError("max_hz must be > 0 and quality within 10..100")
+        if not math.isfinite(max_hz) or max_hz <= 0 or not 10 <= quality <= 100:
+            raise ValueError("max_hz must be a number > 0 and quality within 10..100")
         topic, params = resolve(stream, {k: v for k, v in query.items() if k not in RESERVED})
+        sub = node.subscribe(topic, capacity=1, **params)  # checks every value is one key chunk
     except (UnknownStream, ValueError) as exc:
-        await websocket.accept()
-        await websocket.send_json({"type": "error", "code": "bad_request", "message": str(exc)})
-        await websocket.close(code=1008)
+        await reject(websocket, "bad_request", str(exc))
         return
     await websocket.accept()
-    sub = node.subscribe(topic, capacity=1, **params)
     period = 1.0 / max_hz
 
     async def relay() -> None:
@@ -51,7 +51,7 @@ async def stream(websocket: WebSocket, stream: str, node: WsNodeDep, settings: W
             wait = last + period - time.monotonic()
             if wait > 0:
                 await asyncio.sleep(wait)
-                continue  # take the newest frame after the pause, not this stale one
+                message = sub.try_recv() or message  # a newer one if it came meanwhile, else this one
             last = time.monotonic()
             image = image_field(message)
             if image is not None:
@@ -59,15 +59,9 @@ async def stream(websocket: WebSocket, stream: str, node: WsNodeDep, settings: W
             else:
                 await websocket.send_text(message.model_dump_json())
 
-    async def until_closed() -> None:
-        while (await websocket.receive())["type"] != "websocket.disconnect":
-            pass  # clients send nothing we need; reading is how a close is noticed
-
-    tasks = [asyncio.create_task(relay()), asyncio.create_task(until_closed())]
     try:
-        await asyncio.wait(tasks, return_when=asyncio.FIRST_COMPLETED)
+        await until_disconnect(websocket, relay())
+    except WebSocketDisconnect:
+        pass
     finally:
-        for task in tasks:
-            task.cancel()
-        await asyncio.gather(*tasks, return_exceptions=True)
         node.release(sub)

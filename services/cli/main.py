@@ -10,6 +10,7 @@ from typing import Annotated
 import typer
 
 from services.cli import bus_commands, schema_commands
+from services.core.errors import ServiceError
 from services.core.runtime import run_loop
 
 TOPICS_START, TOPICS_END = "<!-- topics:start -->", "<!-- topics:end -->"
@@ -82,4 +83,8 @@ def analyze(text: str, timeout: Annotated[float, typer.Option(help="seconds to w
 
 
 def main() -> None:
-    app()
+    try:
+        app()
+    except ServiceError as exc:  # e.g. no router: a clear line, not a traceback
+        print(f"error: {exc}", file=sys.stderr)
+        sys.exit(2)

@@ -77,10 +77,10 @@ class Node:
                   **params: str) -> Subscriber[T]:
         """Subscribe to a topic; placeholders left out match every instance (`*`).
 
-        Capacity defaults to 1 for latest-wins (only the newest matters) and 256 for never-drop.
+        Capacity defaults to 1 for latest-wins (only the newest matters) and 10 000 for never-drop.
         """
         if capacity is None:
-            capacity = 1 if topic.delivery.value == "latest-wins" else 256
+            capacity = 1 if topic.delivery.value == "latest-wins" else 10_000
         sub = Subscriber(self.session, topic, topic.key(robot or self.robot, **params), self.loop, capacity)
         self._closables.append(sub)
         return sub
@@ -119,8 +119,8 @@ class Node:
                              host=socket.gethostname(), started_at=self.started_at,
                              uptime_s=time.time() - self.started_at, version=VERSION, details=details)
 
-    async def _answer_health(self, _: HealthQuery) -> ServiceHealth:
-        return self.health()
+    def _answer_health(self, _: HealthQuery) -> ServiceHealth:
+        return self.health()  # a plain function: answered on the loop without a task
 
     async def alive(self, service: str = "*", timeout: float = 1.0) -> list[tuple[str, str]]:
         """(service, instance) of every live token on this robot, from Zenoh liveliness."""
@@ -175,7 +175,10 @@ class Node:
                 self._token.undeclare()
             except zenoh.ZError:
                 pass
-        self.session.close()
+        try:
+            self.session.close()
+        except zenoh.ZError as exc:  # e.g. a close that timed out: the process is ending anyway
+            log.warning("session close failed", extra={"error": str(exc)})
         log.info("node closed")
 
     async def __aenter__(self) -> Node:

@@ -12,7 +12,7 @@ from pydantic import BaseModel
 
 from schemas.codec import DecodeError, decode, encode
 from schemas.topics import Delivery, Topic
-from services.core.bridge import BackpressureQueue, LatestQueue
+from services.core.bridge import SampleQueue
 
 log = logging.getLogger(__name__)
 
@@ -81,31 +81,24 @@ class Publisher(Generic[T]):
             pass  # session already closed
 
 
-def _keep(sample: zenoh.Sample) -> zenoh.Sample:
-    # Copy nothing on Zenoh's thread: a latest-wins queue drops most frames of a fast stream, and
-    # copying a 2 MB payload here would hold the GIL against the event loop for nothing.
-    return sample
-
-
 class Subscriber(Generic[T]):
     """An async iterator of decoded messages. Malformed payloads are logged, counted and skipped.
 
     Decoding happens when the consumer takes a message, so frames a latest-wins queue drops are never
-    decoded.
+    decoded. A never-drop subscriber that falls `capacity` messages behind raises `SubscriberOverrun`
+    at the gap, then goes on.
     """
 
     def __init__(self, session: zenoh.Session, topic: Topic[T], key: str, loop, capacity: int) -> None:
         self.topic = topic
         self.key = key
         self.malformed = 0
-        if topic.delivery is Delivery.LATEST_WINS:
-            self._queue: LatestQueue | BackpressureQueue = LatestQueue(loop, capacity)
-            self._sub = session.declare_subscriber(key, self._queue.handler(_keep))
-        else:
-            queue: BackpressureQueue = BackpressureQueue(loop, capacity)
-            self._sub = session.declare_subscriber(key, zenoh.handlers.FifoChannel(capacity))
-            queue.attach(self._sub.handler, _keep, key)
-            self._queue = queue
+        self._queue: SampleQueue[zenoh.Sample] = SampleQueue(
+            loop, capacity, drop_oldest=topic.delivery is Delivery.LATEST_WINS, name=key)
+        # indirect=False: run on Zenoh's own thread; the callback only appends under a lock, and the
+        # default (a Python thread hop per sample) costs ~150 µs per message.
+        self._sub = session.declare_subscriber(
+            key, zenoh.handlers.Callback(self._queue.callback, self._queue.close, indirect=False))
 
     @property
     def dropped(self) -> int:
@@ -115,18 +108,34 @@ class Subscriber(Generic[T]):
     def received(self) -> int:
         return self._queue.received
 
+    @property
+    def lost(self) -> int:
+        return self._queue.lost
+
+    def _decode(self, sample: zenoh.Sample) -> Received[T] | None:
+        key = str(sample.key_expr)
+        try:
+            return Received(key, decode(sample.payload.to_bytes(), self.topic.model))
+        except DecodeError as exc:
+            self.malformed += 1
+            log.warning("dropped a malformed message", extra={"key": key, "error": str(exc)})
+            return None
+
+    def try_recv(self) -> T | None:
+        """The next waiting message without waiting, or None."""
+        while (sample := self._queue.try_get()) is not None:
+            if (received := self._decode(sample)) is not None:
+                return received.message
+        return None
+
     async def recv_received(self) -> Received[T] | None:
         """The next message with its key, or None once the subscriber is closed."""
         while True:
             sample = await self._queue.get()
             if sample is None:
                 return None
-            key = str(sample.key_expr)
-            try:
-                return Received(key, decode(sample.payload.to_bytes(), self.topic.model))
-            except DecodeError as exc:
-                self.malformed += 1
-                log.warning("dropped a malformed message", extra={"key": key, "error": str(exc)})
+            if (received := self._decode(sample)) is not None:
+                return received
 
     async def recv(self) -> T | None:
         received = await self.recv_received()

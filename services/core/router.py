@@ -9,6 +9,7 @@ import threading
 from pydantic import Field
 from pydantic_settings import SettingsConfigDict
 
+from services.core.lifecycle import die_with_supervisor
 from services.core.logging import configure_logging
 from services.core.session import open_session
 from services.core.settings import DEFAULT_ROUTER, CoreSettings, EnvList
@@ -24,6 +25,7 @@ class RouterSettings(CoreSettings):
 
 def run_router(settings: RouterSettings | None = None) -> None:
     """Block until SIGINT/SIGTERM, routing for every client that connects."""
+    die_with_supervisor()
     settings = settings or RouterSettings()
     configure_logging("router", settings.instance, settings.log_level, settings.log_format)
     core = CoreSettings(zenoh_mode="router", zenoh_listen=settings.listen, zenoh_connect=[],

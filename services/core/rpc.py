@@ -7,11 +7,12 @@ caller gets a typed result: the reply, or the same error class (never a hang, ne
 from __future__ import annotations
 
 import asyncio
+import contextlib
+import inspect
 import logging
 import time
-import types
-from collections.abc import Awaitable, Callable, Coroutine, Generator
-from typing import Any, Generic, TypeVar
+from collections.abc import Awaitable, Callable
+from typing import Generic, TypeVar
 
 import zenoh
 from pydantic import BaseModel
@@ -32,36 +33,41 @@ log = logging.getLogger(__name__)
 Req = TypeVar("Req", bound=BaseModel)
 Rep = TypeVar("Rep", bound=BaseModel)
 
-Handler = Callable[[Req], Awaitable[Rep]]
+Handler = Callable[[Req], Awaitable[Rep]] | Callable[[Req], Rep]
 
 
-@types.coroutine
-def _resume(coro: Coroutine[Any, Any, None], pending: Any) -> Generator[Any, Any, None]:
-    """Continue a coroutine that was started by hand and suspended on `pending`, inside a Task."""
-    while True:
-        try:
-            yield pending  # the Task waits on what the coroutine waits on
-        except BaseException as exc:  # e.g. cancellation: deliver it to the coroutine
-            try:
-                pending = coro.throw(exc)
-            except StopIteration:
-                return
-            continue
-        try:
-            pending = coro.send(None)
-        except StopIteration:
-            return
+class _Answer:
+    """One query waiting for its reply. Replies exactly once, then releases the query."""
+
+    __slots__ = ("zquery", "key", "service", "done")
+
+    def __init__(self, zquery: zenoh.Query, key: str, service: str) -> None:
+        self.zquery, self.key, self.service, self.done = zquery, key, service, False
+
+    def reply(self, reply: BaseModel) -> None:
+        if not self.done:
+            self.done = True
+            self.zquery.reply(self.key, encode(reply))
+            self.zquery.drop()
+
+    def error(self, error: ServiceError) -> None:
+        if not self.done:
+            self.done = True
+            self.zquery.reply_err(encode(error.to_reply(self.service)))
+            self.zquery.drop()
 
 
 class Responder(Generic[Req, Rep]):
-    """Declares a queryable; each query runs `handler` as a task on the event loop."""
+    """Declares a queryable. An async handler runs as a task per query; a plain function (for answers
+    that never wait, like health) runs right on the loop, without a task."""
 
     def __init__(self, session: zenoh.Session, query: Query[Req, Rep], key: str, handler: Handler,
                  loop: asyncio.AbstractEventLoop, service: str) -> None:
         if "*" in key:
             raise ValueError(f"cannot serve a wildcard key {key}: give every placeholder of {query.template}")
         self.query, self.key, self.handler, self.loop, self.service = query, key, handler, loop, service
-        self._tasks: set[asyncio.Task] = set()
+        self._is_async = inspect.iscoroutinefunction(handler)
+        self._pending: dict[asyncio.Task, _Answer] = {}
         # indirect=False: the callback only hands the query to the loop (see bridge.py)
         self._queryable = session.declare_queryable(key, zenoh.handlers.Callback(self._on_query, indirect=False))
         self.served = 0
@@ -75,46 +81,50 @@ class Responder(Generic[Req, Rep]):
             pass  # loop closed: the service is stopping; the caller times out or sees no responder
 
     def _start(self, zquery: zenoh.Query, payload: bytes) -> None:
-        # Start the handler eagerly: one that never awaits (health, lookups) answers right here,
-        # without a task and another loop pass (Python 3.11 has no eager task factory).
-        coro = self._answer(zquery, payload)
-        try:
-            pending = coro.send(None)
-        except StopIteration:
-            return
-        task = self.loop.create_task(_resume(coro, pending))
-        self._tasks.add(task)
-        task.add_done_callback(self._tasks.discard)
-
-    async def _answer(self, zquery: zenoh.Query, payload: bytes) -> None:
+        answer = _Answer(zquery, self.key, self.service)
+        self.served += 1
         try:
             try:
                 request = decode(payload, self.query.request)
             except DecodeError as exc:
                 raise BadRequest(str(exc)) from exc
-            reply = await self.handler(request)
-            if not isinstance(reply, self.query.reply):
-                raise InternalError(f"handler returned {type(reply).__name__}, not {self.query.reply.__name__}")
-            zquery.reply(self.key, encode(reply))
+            if self._is_async:
+                task = self.loop.create_task(self._answer_later(answer, request))
+                self._pending[task] = answer
+                task.add_done_callback(self._pending.pop)
+                return
+            self._check(answer, self.handler(request))
         except ServiceError as exc:
-            zquery.reply_err(encode(exc.to_reply(self.service)))
-        except asyncio.CancelledError:
-            zquery.reply_err(encode(ErrorReply(code="cancelled", message="service stopping", service=self.service)))
-            raise
+            answer.error(exc)
         except Exception as exc:  # a bug in the handler: log it here, answer a typed error there
-            log.exception("handler failed", extra={"query": self.query.name})
-            zquery.reply_err(encode(InternalError(f"{type(exc).__name__}: {exc}").to_reply(self.service)))
-        finally:
-            self.served += 1
-            zquery.drop()
+            self._internal(answer, exc)
+
+    async def _answer_later(self, answer: _Answer, request: Req) -> None:
+        try:
+            self._check(answer, await self.handler(request))
+        except ServiceError as exc:
+            answer.error(exc)
+        except Exception as exc:
+            self._internal(answer, exc)
+        # CancelledError propagates: `close()` has already answered this query
+
+    def _check(self, answer: _Answer, reply: object) -> None:
+        if not isinstance(reply, self.query.reply):
+            raise InternalError(f"handler returned {type(reply).__name__}, not {self.query.reply.__name__}")
+        answer.reply(reply)
+
+    def _internal(self, answer: _Answer, exc: Exception) -> None:
+        log.exception("handler failed", extra={"query": self.query.name}, exc_info=exc)
+        answer.error(InternalError(f"{type(exc).__name__}: {exc}"))
 
     def close(self) -> None:
-        for task in list(self._tasks):
+        """Answer every query still in progress (the service is stopping), then undeclare."""
+        for task, answer in list(self._pending.items()):
             task.cancel()
-        try:
+            with contextlib.suppress(zenoh.ZError):
+                answer.error(ServiceUnavailable(f"{self.service} is stopping", service=self.service))
+        with contextlib.suppress(zenoh.ZError):
             self._queryable.undeclare()
-        except zenoh.ZError:
-            pass
 
 
 def _decode_reply(reply: zenoh.Reply, model: type[Rep]) -> tuple[str, Rep | ServiceError]:

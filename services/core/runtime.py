@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import os
 import signal
 import sys
 from collections.abc import Awaitable, Callable, Coroutine
@@ -12,6 +13,7 @@ from typing import Any, TypeVar
 import uvloop
 
 from services.core.errors import ServiceError
+from services.core.lifecycle import die_with_supervisor
 from services.core.logging import configure_logging
 from services.core.node import Node
 from services.core.settings import CoreSettings
@@ -49,6 +51,10 @@ async def serve_until_stopped(service: str, main: ServiceMain, settings: CoreSet
             log.info("stopping")
             task.cancel()
             await asyncio.wait({task}, timeout=STOP_GRACE_S)
+            if not task.done():  # main swallowed the cancellation: do not let it hold the exit
+                log.error("main did not stop within the grace period; exiting anyway")
+                node.close()
+                os._exit(1)
             return 0
         if task.cancelled():
             return 0
@@ -62,6 +68,7 @@ async def serve_until_stopped(service: str, main: ServiceMain, settings: CoreSet
 
 def run(service: str, main: ServiceMain, settings: CoreSettings | None = None) -> None:
     """Entry point of a service process: `run("name", main)` in its `__main__`. Exits with a status."""
+    die_with_supervisor()
     settings = settings or CoreSettings()
     configure_logging(service, settings.instance, settings.log_level, settings.log_format)
     try:

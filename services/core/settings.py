@@ -9,6 +9,8 @@ from typing import Annotated, Literal
 from pydantic import BeforeValidator, Field
 from pydantic_settings import BaseSettings, NoDecode, SettingsConfigDict
 
+from schemas.base import KEY_CHUNK
+
 DEFAULT_ROUTER = "tcp/127.0.0.1:7447"
 
 
@@ -26,12 +28,12 @@ EnvList = Annotated[list[str], NoDecode, BeforeValidator(_split_list)]
 class CoreSettings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="TACTEX_", extra="ignore")
 
-    robot_id: str = Field("rig0", pattern=r"^[A-Za-z0-9_\-.]+$", description="namespaces every key")
+    robot_id: str = Field("rig0", pattern=KEY_CHUNK, description="namespaces every key")
     zenoh_mode: Literal["client", "peer", "router"] = "client"
     zenoh_connect: EnvList = Field(default_factory=lambda: [DEFAULT_ROUTER])
     zenoh_listen: EnvList = Field(default_factory=list)
     connect_timeout_s: float = Field(10.0, gt=0, description="how long to retry reaching the router at start")
-    instance: str = Field(default_factory=lambda: uuid.uuid4().hex[:8], pattern=r"^[A-Za-z0-9_\-.]+$")
+    instance: str = Field(default_factory=lambda: uuid.uuid4().hex[:8], pattern=KEY_CHUNK)
     log_level: str = "INFO"
     log_format: Literal["json", "text"] = "json"
 

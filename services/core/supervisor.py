@@ -1,15 +1,14 @@
 """`tactex up`: the Zenoh router and each configured service as its own process, supervised.
 
 Children run in their own process sessions (so Ctrl-C reaches only the supervisor, which then stops
-services first and the router last) and get SIGKILL from the kernel if the supervisor itself dies
-(PR_SET_PDEATHSIG), so no orphan outlives it. A crashed service restarts with exponential backoff.
+services first and the router last) and ask the kernel for SIGKILL when the supervisor dies
+(`lifecycle.die_with_supervisor`), so no orphan outlives it. A crashed service restarts with exponential backoff.
 """
 
 from __future__ import annotations
 
 import asyncio
 import contextlib
-import ctypes
 import logging
 import os
 import signal
@@ -21,6 +20,7 @@ from pathlib import Path
 from pydantic import Field, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
+from services.core.lifecycle import SUPERVISOR_PID_ENV
 from services.core.node import Node
 from services.core.settings import DEFAULT_ROUTER, CoreSettings, EnvList
 
@@ -57,13 +57,6 @@ class UpSettings(BaseSettings):
         return value
 
 
-def _die_with_parent() -> None:
-    """Runs in the child before exec: SIGKILL me when my parent dies (Linux)."""
-    os.setsid()
-    with contextlib.suppress(OSError, AttributeError):
-        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG = 1
-
-
 @dataclass
 class Child:
     name: str
@@ -80,7 +73,7 @@ class Child:
     async def start(self) -> None:
         self.process = await asyncio.create_subprocess_exec(
             sys.executable, "-m", self.module, env=self.env, stdin=asyncio.subprocess.DEVNULL,
-            stdout=asyncio.subprocess.PIPE, stderr=asyncio.subprocess.STDOUT, preexec_fn=_die_with_parent,
+            stdout=asyncio.subprocess.PIPE, stderr=asyncio.subprocess.STDOUT, start_new_session=True,
         )
         self.started_at = time.monotonic()
         self.pump = asyncio.create_task(self._forward_output(self.process))
@@ -107,7 +100,7 @@ class Child:
         try:
             await asyncio.wait_for(self.process.wait(), timeout)
         except TimeoutError:
-            log.warning("did not stop in time, killing", extra={"service": self.name})
+            log.warning("did not stop in time, killing", extra={"child": self.name})
             with contextlib.suppress(ProcessLookupError):
                 os.killpg(self.process.pid, signal.SIGKILL)
             await self.process.wait()
@@ -120,7 +113,8 @@ class Supervisor:
         self.settings, self.core = settings, core
         settings.log_dir.mkdir(parents=True, exist_ok=True)
         base_env = {**os.environ, "TACTEX_ROBOT_ID": core.robot_id, "TACTEX_ZENOH_CONNECT": settings.router,
-                    "TACTEX_ROUTER_LISTEN": settings.router, "PYTHONUNBUFFERED": "1"}
+                    "TACTEX_ROUTER_LISTEN": settings.router, "PYTHONUNBUFFERED": "1",
+                    SUPERVISOR_PID_ENV: str(os.getpid())}
         others = ",".join(s for s in settings.services if s != "gateway")
         self.router = Child("router", ROUTER_MODULE, base_env, settings.log_dir / "router.log")
         self.children = [
@@ -200,7 +194,7 @@ class Supervisor:
                 delay = min(self.settings.backoff_initial_s * 2**child.crashes_in_row, self.settings.backoff_max_s)
                 child.restart_at = now + delay
                 code = child.process.returncode if child.process else None
-                log.warning("service exited; restarting", extra={"service": child.name, "code": code,
+                log.warning("service exited; restarting", extra={"child": child.name, "code": code,
                                                                   "in_s": round(delay, 2)})
             elif now >= child.restart_at:
                 child.crashes_in_row += 1

@@ -26,13 +26,17 @@ from services.orchestrator.store import JobStore, utcnow
 log = logging.getLogger(__name__)
 
 Pipeline = Callable[[AnalysisRequest, Report], Awaitable[AnalysisAnswer]]
+STOP_WAIT_S = 0.8  # within the 2 s a service has to stop
 
 
 class JobRunner:
-    def __init__(self, node: Node, store: JobStore, pipeline: Pipeline, max_queued: int) -> None:
+    def __init__(self, node: Node, store: JobStore, pipeline: Pipeline, max_queued: int,
+                 on_cancel: Callable[[], Awaitable[None]] | None = None) -> None:
         self.node, self.store, self.pipeline, self.max_queued = node, store, pipeline, max_queued
+        self.on_cancel = on_cancel
         self._queue: asyncio.Queue[str] = asyncio.Queue()
         self._running: tuple[str, asyncio.Task] | None = None
+        self._stopping = False
         self._recover()
 
     def _recover(self) -> None:
@@ -78,20 +82,25 @@ class JobRunner:
             job = self.store.get(await self._queue.get())
             if job is None or job.state != "queued":
                 continue  # cancelled while waiting
+            # Record "running" before the task exists, so a cancel arriving now finds the task to stop.
+            job = self._emit(job, state="running", message="started")
             task = asyncio.create_task(self._run(job))
             self._running = (job.job_id, task)
             try:
-                await asyncio.shield(task)
+                await asyncio.wait({task})  # unlike awaiting the task, a cancelled job does not raise here
             except asyncio.CancelledError:
-                if not task.done():  # the service is stopping, not the job being cancelled
-                    task.cancel()
-                    raise
+                # The service is stopping, not the job being cancelled: leave the job "running" so the
+                # next start marks it interrupted, and let it unwind before the store closes.
+                self._stopping = True
+                task.cancel()
+                await asyncio.wait({task}, timeout=STOP_WAIT_S)
+                raise
             finally:
                 self._running = None
+            if task.cancelled():  # cancelled before its first step: nothing inside recorded it
+                self._record_cancel(job.job_id)
 
     async def _run(self, job: JobStatus) -> None:
-        job = self._emit(job, state="running", message="started")
-
         async def report(stage: str, progress: float, message: str) -> None:
             nonlocal job
             job = self._emit(job, stage=stage, progress=progress, message=message)
@@ -99,7 +108,10 @@ class JobRunner:
         try:
             answer = await self.pipeline(job.request, report)
         except asyncio.CancelledError:
-            self._emit(job, state="cancelled", message="cancelled")
+            if self._stopping:
+                raise
+            await self._after_cancel()
+            self._record_cancel(job.job_id)
         except ServiceError as exc:
             self._emit(job, state="failed", message=str(exc), error=JobError(code=exc.code, message=str(exc)))
         except Exception as exc:
@@ -108,6 +120,20 @@ class JobRunner:
         else:
             self._emit(job, state="succeeded", progress=1.0, message="done", answer=answer,
                        data={"answer": answer.text})
+
+    async def _after_cancel(self) -> None:
+        """Stop what the job set moving (the arm), best effort: the cancel must not fail on it."""
+        if self.on_cancel is None:
+            return
+        try:
+            await asyncio.wait_for(self.on_cancel(), STOP_WAIT_S)
+        except (ServiceError, TimeoutError) as exc:
+            log.warning("could not stop after cancelling", extra={"error": str(exc)})
+
+    def _record_cancel(self, job_id: str) -> None:
+        job = self.store.get(job_id)
+        if job is not None and job.state not in TERMINAL_STATES:
+            self._emit(job, state="cancelled", message="cancelled")
 
     def _emit(self, job: JobStatus, *, message: str, data: dict | None = None, **changes: object) -> JobStatus:
         """Apply a change, persist it with its event, then publish the event (never-drop)."""

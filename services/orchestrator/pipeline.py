@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Awaitable, Callable
 
 from schemas.analysis import AnalysisAnswer, AnalysisRequest, AnswerRequest, ObjectReport
-from schemas.arm import ArmCommandRequest, Home, Probe
+from schemas.arm import ArmCommandRequest, Home, Probe, Stop
 from schemas.hardness import HardnessRequest
 from schemas.perception import DetectRequest
 from schemas.topics import ARM_COMMAND, DETECT, HARDNESS, LLM_ANSWER, LLM_PARSE
@@ -19,6 +19,12 @@ from services.orchestrator.settings import OrchestratorSettings
 Report = Callable[[str, float, str], Awaitable[None]]
 
 REQUIRED_SERVICES = ("llm", "segmentation", "arm", "tactile")
+
+
+async def stop_arm(node: Node, settings: OrchestratorSettings) -> None:
+    """After a cancel: halt the arm if it is there (a probe may be under way)."""
+    if await node.alive("arm"):
+        await node.call(ARM_COMMAND, ArmCommandRequest(command=Stop()), arm=settings.arm, timeout=0.5)
 
 
 async def require_services(node: Node, services: tuple[str, ...] = REQUIRED_SERVICES) -> None:

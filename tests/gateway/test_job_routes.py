@@ -73,3 +73,10 @@ async def test_unknown_job_is_404_over_http_and_websocket(
     async with connect(f"{gateway.ws_url}/ws/jobs/nope") as ws:
         message = json.loads(await ws.recv())
     assert message == {"type": "error", "code": "not_found", "message": message["message"]}
+
+
+@pytest.mark.parametrize("job_id", ["a%20b", "*", "a$b"])
+async def test_job_socket_refuses_bad_ids(gateway: Gateway, job_id: str) -> None:
+    async with connect(f"{gateway.ws_url}/ws/jobs/{job_id}") as ws:
+        message = json.loads(await ws.recv())
+    assert message["type"] == "error" and message["code"] == "bad_request"

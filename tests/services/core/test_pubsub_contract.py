@@ -4,37 +4,54 @@ from __future__ import annotations
 
 import asyncio
 
+import pytest
 import zenoh
 
 from schemas.sensors import ScaleReading
 from schemas.topics import JOB_EVENTS, SCALE_READING
 from services.core import Node
+from services.core.bridge import SubscriberOverrun
 from tests.conftest import Bus, wait_alive
 
 
 async def test_never_drop_delivers_everything_in_order_to_a_slow_consumer(bus: Bus, node: Node) -> None:
     n = 3000
-    events = node.subscribe(JOB_EVENTS, job="flood", capacity=8)
+    events = node.subscribe(JOB_EVENTS, job="flood")
     bus.spawn("-m", "tests.helpers.bus_peer", "publish-events", str(n))
     seqs = []
     while len(seqs) < n:
         event = await asyncio.wait_for(events.recv(), 20)
         seqs.append(event.seq)
         if len(seqs) < 200:
-            await asyncio.sleep(0.002)  # fall behind: the publisher must wait, not lose messages
+            await asyncio.sleep(0.002)  # fall behind: the backlog waits in the queue, nothing is lost
     assert seqs == list(range(n))
-    assert events.dropped == 0
+    assert events.dropped == 0 and events.lost == 0
+
+
+async def test_a_stalled_never_drop_consumer_overruns_loudly_and_blocks_nothing_else(
+        bus: Bus, node: Node) -> None:
+    events = node.subscribe(JOB_EVENTS, job="flood", capacity=8)
+    bus.spawn("-m", "tests.helpers.bus_peer", "publish-events", "500")
+    while events.received < 500:  # the consumer does not read at all meanwhile
+        await asyncio.sleep(0.05)
+    # The session is not frozen by the full queue: other traffic on the same node goes on.
+    assert await node.alive("peer-publish-events")
+    seqs = [(await events.recv()).seq for _ in range(8)]
+    assert seqs == list(range(8))
+    with pytest.raises(SubscriberOverrun) as overrun:
+        await events.recv()
+    assert overrun.value.lost == 492 == events.lost
 
 
 async def test_latest_wins_keeps_the_newest_for_a_slow_consumer(bus: Bus, node: Node) -> None:
     readings = node.subscribe(SCALE_READING, scale="table", capacity=1)
     bus.spawn("-m", "tests.helpers.bus_peer", "publish-scale", "200", "400")
     first = await asyncio.wait_for(readings.recv(), 20)
-    await asyncio.sleep(1.5)  # the publisher sends the rest meanwhile; only the newest is kept
-    last = await asyncio.wait_for(readings.recv(), 5)
     assert isinstance(first, ScaleReading)
-    assert last.stamp.seq == 199
-    assert readings.dropped > 0
+    while readings.received < 150:  # not reading: the publisher goes on, the queue keeps replacing
+        await asyncio.sleep(0.05)
+    newest = await asyncio.wait_for(readings.recv(), 5)
+    assert newest.stamp.seq >= 149 and readings.dropped >= 148
 
 
 async def test_wildcard_subscription_reports_the_concrete_key(bus: Bus, node: Node) -> None:
@@ -61,8 +78,6 @@ async def test_malformed_payload_is_dropped_and_the_subscriber_lives_on(bus: Bus
 
 
 async def test_publisher_refuses_wildcards_and_wrong_types(node: Node) -> None:
-    import pytest
-
     with pytest.raises(ValueError, match="wildcard"):
         node.publisher(SCALE_READING)
     pub = node.publisher(SCALE_READING, scale="table")

@@ -92,3 +92,33 @@ async def test_running_job_is_cancelled_and_queued_jobs_survive_a_crash(
     assert cancelled.state == "cancelled"
     with pytest.raises(Conflict, match="already cancelled"):
         await node.call(JOB_CANCEL, JobQuery(job_id=second.job_id))
+
+
+async def test_cancel_at_any_moment_ends_the_job_and_a_stop_leaves_it_interrupted(
+        bus: Bus, node: Node, tmp_path: Path) -> None:
+    for name in ("segmentation", "arm", "tactile"):
+        bus.spawn("-m", "tests.helpers.bus_peer", "idle", name)
+    bus.spawn("-m", "tests.helpers.bus_peer", "slow-llm")
+    store = tmp_path / "jobs.sqlite3"
+    orchestrator = start_orchestrator(bus, store)
+    for name in ("orchestrator", "llm", "segmentation", "arm", "tactile"):
+        await wait_alive(node, name)
+
+    # Cancel right after submitting, while the runner takes the job: it must end cancelled,
+    # never stay queued.
+    for _ in range(10):
+        submitted = await node.call(JOB_SUBMIT, AnalysisRequest(text="how hard is the lime?"))
+        try:
+            await node.call(JOB_CANCEL, JobQuery(job_id=submitted.job_id))
+        except Conflict:
+            pass  # it had already ended
+        assert (await wait_state(node, submitted.job_id, "cancelled")).state == "cancelled"
+
+    running = await node.call(JOB_SUBMIT, AnalysisRequest(text="which banana is ripest?"))
+    await wait_state(node, running.job_id, "running")
+    orchestrator.send_signal(signal.SIGTERM)  # a clean stop mid-job: not a user's cancel
+    assert orchestrator.wait(timeout=5) == 0
+    start_orchestrator(bus, store)
+    await wait_alive(node, "orchestrator")
+    job = await wait_state(node, running.job_id, "failed")
+    assert job.error.code == "interrupted"
