@@ -1,0 +1,1 @@
+"""Tactile service: contact detection (SSIM + marker displacement), press sequences, hardness models."""
