@@ -82,3 +82,31 @@ class Truth(Message):
 
 class TruthQuery(Message):
     pass
+
+
+class RigArmMove(Message):
+    """Drive the simulated arm's controller: a Cartesian tool pose (base frame) or joint positions."""
+
+    pose: Pose | None = None
+    tool_down: bool = Field(False, description="ignore pose.orientation: tool +z straight down, x away from "
+                                               "the base axis (the probing posture the arm reaches without "
+                                               "winding its wrist)")
+    joints: list[float] | None = None
+    speed_mps: float | None = Field(None, gt=0, le=1.0, description="None: the controller's working speed")
+    timeout_s: float = Field(30.0, gt=0)
+
+    @model_validator(mode="after")
+    def _one(self) -> RigArmMove:
+        if (self.pose is None) == (self.joints is None):
+            raise ValueError("give exactly one of pose, joints")
+        return self
+
+
+class RigArmStop(Message):
+    pass
+
+
+class RigArmMoveResult(Message):
+    completed: bool = Field(description="False when a stop or a newer move cut this one short")
+    tcp: Pose
+    duration_s: float = Field(description="simulated seconds the move took")

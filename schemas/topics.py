@@ -22,7 +22,19 @@ from schemas.hardness import HardnessRequest, HardnessResult
 from schemas.health import HealthQuery, ServiceHealth
 from schemas.jobs import JobEvent, JobList, JobListQuery, JobQuery, JobStatus, JobSubmitted
 from schemas.perception import ContactState, Detections, DetectRequest
-from schemas.rig import RigClock, SceneInfo, SceneList, SceneListQuery, SceneLoad, SceneReset, Truth, TruthQuery
+from schemas.rig import (
+    RigArmMove,
+    RigArmMoveResult,
+    RigArmStop,
+    RigClock,
+    SceneInfo,
+    SceneList,
+    SceneListQuery,
+    SceneLoad,
+    SceneReset,
+    Truth,
+    TruthQuery,
+)
 from schemas.sensors import AudioChunk, DepthFilterRequest, RgbdFrame, ScaleReading, TactileFrame, Wrench
 
 T = TypeVar("T", bound=BaseModel)
@@ -111,6 +123,10 @@ JOB_EVENTS = Topic("jobs.events", "tactex/{robot}/orchestrator/jobs/{job}/events
 
 # rig device streams (the sim backends of services/sensors and services/arm read these)
 RIG_CAMERA = Topic("rig.camera", "tactex/{robot}/rig/camera/{camera}/rgbd", RgbdFrame, L, "rendered RGB-D")
+RIG_TACTILE = Topic("rig.tactile", "tactex/{robot}/rig/tactile/{sensor}/frame", TactileFrame, L, "simulated GelSight")
+RIG_AUDIO = Topic("rig.audio", "tactex/{robot}/rig/audio/{mic}/chunk", AudioChunk, L, "simulated contact mic")
+RIG_WRENCH = Topic("rig.wrench", "tactex/{robot}/rig/wrench/{sensor}", Wrench, L, "simulated wrist wrench")
+RIG_ARM_STATE = Topic("rig.arm.state", "tactex/{robot}/rig/arm/{arm}/state", ArmState, L, "simulated arm")
 RIG_SCALE = Topic("rig.scale", "tactex/{robot}/rig/scale/{scale}/reading", ScaleReading, L, "simulated scale")
 RIG_CLOCK = Topic("rig.clock", "tactex/{robot}/rig/clock", RigClock, L, "simulated time")
 RIG_TRUTH = Topic("rig.truth", "tactex/{robot}/rig/truth/objects", Truth, L,
@@ -144,6 +160,10 @@ RIG_SCENE_RESET = Query("rig.scene.reset", "tactex/{robot}/rig/scene/reset", Sce
                         "back to the scene's start", timeout_s=30.0)
 RIG_SCENE_LIST = Query("rig.scene.list", "tactex/{robot}/rig/scene/list", SceneListQuery, SceneList,
                        "shipped scene names")
+RIG_ARM_MOVE = Query("rig.arm.move", "tactex/{robot}/rig/arm/{arm}/move", RigArmMove, RigArmMoveResult,
+                     "move the simulated arm; answers when the move ends", timeout_s=60.0)
+RIG_ARM_STOP = Query("rig.arm.stop", "tactex/{robot}/rig/arm/{arm}/stop", RigArmStop, RigArmMoveResult,
+                     "hold the simulated arm where it is", timeout_s=2.0)
 RIG_TRUTH_GET = Query("rig.truth.get", "tactex/{robot}/rig/truth/get", TruthQuery, Truth,
                       "privileged truth now (evaluation and tests only)")
 

@@ -111,6 +111,8 @@ class Scene(_Model):
     workspace: Workspace = Field(default_factory=Workspace)
     camera: CameraSpec = Field(default_factory=CameraSpec)
     scale: ScaleSpec | None = None
+    arm: Literal["ufactory_850", "franka_panda"] | None = Field(
+        "ufactory_850", description="mounted at the base-frame origin on the table; None: no arm")
     objects: list[SceneObject] = Field(default_factory=list)
 
     def resolve(self) -> Scene:

@@ -7,16 +7,23 @@ import asyncio
 from schemas.rig import RigClock, TruthQuery
 from schemas.sensors import ScaleReading
 from schemas.topics import (
+    RIG_ARM_MOVE,
+    RIG_ARM_STATE,
+    RIG_ARM_STOP,
+    RIG_AUDIO,
     RIG_CAMERA,
     RIG_CLOCK,
     RIG_SCALE,
     RIG_SCENE_LIST,
     RIG_SCENE_LOAD,
     RIG_SCENE_RESET,
+    RIG_TACTILE,
     RIG_TRUTH,
     RIG_TRUTH_GET,
+    RIG_WRENCH,
 )
 from services.core import Node
+from sim_rig.arm_service import ArmService
 from sim_rig.rig import Rig, due
 from sim_rig.settings import RigSettings
 
@@ -32,19 +39,39 @@ async def main(node: Node, settings: RigSettings | None = None) -> None:
     node.serve(RIG_SCENE_RESET, rig.reset)
     node.serve(RIG_SCENE_LIST, rig.list)
     node.serve(RIG_TRUTH_GET, truth_now)
+    arm = ArmService(lambda: rig.world, settings.arm)
+    node.serve(RIG_ARM_MOVE, arm.move, arm=settings.arm)
+    node.serve(RIG_ARM_STOP, arm.stop, arm=settings.arm)
+    arm_state = node.publisher(RIG_ARM_STATE, arm=settings.arm)
+    tactile = node.publisher(RIG_TACTILE, sensor=settings.tactile_sensor)
+    wrench = node.publisher(RIG_WRENCH, sensor=settings.wrench_sensor)
+    audio = node.publisher(RIG_AUDIO, mic=settings.mic)
     camera = node.publisher(RIG_CAMERA, camera=settings.camera)
     clock = node.publisher(RIG_CLOCK)
     truth = node.publisher(RIG_TRUTH)
     scale = node.publisher(RIG_SCALE, scale="table")
     node.set_health_check(lambda: ("ok", {"scene": rig.world.scene.name, "sim_time_s": round(rig.world.time, 3),
                                           "mode": settings.mode, "rtf": round(rig.real_time_factor(), 2)}))
-    last: dict[str, float | None] = {"camera": None, "clock": None, "truth": None, "scale": None}
+    last: dict[str, float | None] = dict.fromkeys(["camera", "clock", "truth", "scale", "arm", "tactile", "wrench"])
     world = rig.world
     while True:
         if rig.world is not world:  # a scene was loaded: streams start over on the new clock
             world, last = rig.world, dict.fromkeys(last)
         world.step(settings.control_dt_s)
         now = world.time
+        arm.after_tick()
+        if world.arm is not None:
+            if due(now, last["arm"], settings.arm_hz):
+                arm_state.put(arm.state(rig.stamp("base")))
+                last["arm"] = now
+            if due(now, last["wrench"], settings.arm_hz):
+                wrench.put(arm.wrench(rig.stamp(settings.wrench_sensor), settings.wrench_sensor))
+                last["wrench"] = now
+        if world.tactile is not None and due(now, last["tactile"], settings.tactile_hz):
+            tactile.put(arm.tactile(rig.stamp(settings.tactile_sensor), settings.tactile_sensor))
+            last["tactile"] = now
+        if world.audio is not None:  # every tick: audio is a continuous stream
+            audio.put(arm.audio(rig.stamp(settings.mic), settings.mic, settings.control_dt_s))
         if due(now, last["camera"], settings.camera_hz):
             camera.put(rig.camera_frame())
             last["camera"] = now

@@ -54,3 +54,11 @@ class GapSensor:
     def touched_geoms(self) -> set[int]:
         """Geoms hit by the last `gap_mm` call."""
         return set(np.unique(self._geomid[self._geomid >= 0]).tolist())
+
+    def geom_at_min(self) -> int:
+        """The geom nearest the gel (deepest in) at the last `gap_mm` call; −1 if none was hit."""
+        hit = self._geomid >= 0
+        if not hit.any():
+            return -1
+        along = np.where(hit, self._dist * self._cos, np.inf)
+        return int(self._geomid[int(np.argmin(along))])

@@ -13,7 +13,9 @@ import mujoco
 import numpy as np
 
 from sim_rig.camera import RgbdCamera
+from sim_rig.devices import ARM_PREFIX, GEL_PAD_GEOM, ArmDevice, AudioDevice, TactileDevice
 from sim_rig.objects.builder import add_object
+from sim_rig.robots import load_spec
 from sim_rig.scene import CameraSpec, ScaleSpec, Scene
 
 TABLE_HEIGHT_M = 0.75
@@ -71,12 +73,26 @@ def build_spec(scene: Scene) -> mujoco.MjSpec:
                      fovy=camera_fovy_deg(cam))
     if scene.scale is not None:
         _add_scale(spec, scene.scale)
+    if scene.arm is not None:
+        _add_arm(spec, scene.arm)
     for obj in scene.objects:
         add_object(spec, obj)
     return spec
 
 
 SCALE_HALF_HEIGHT_M = 0.008
+# Gel pad against objects: soft enough that the pad sinks into what it presses (gel plus object give,
+# ~5 N at 2 mm, as Hertz gives for a GelSight on fruit) — the tactile image is made from that overlap.
+PAD_SOLREF = (-2500.0, -60.0)
+
+
+def _add_arm(spec: mujoco.MjSpec, name: str) -> None:
+    frame = spec.worldbody.add_frame(pos=[0.0, 0.0, 0.0])
+    spec.attach(load_spec(name), prefix=ARM_PREFIX, frame=frame)
+    if name == "ufactory_850":
+        pad = spec.geom(ARM_PREFIX + GEL_PAD_GEOM)
+        pad.solref = list(PAD_SOLREF)
+        pad.priority = 1  # the pad's contact parameters win over the object's
 
 
 def _add_scale(spec: mujoco.MjSpec, scale: ScaleSpec) -> None:
@@ -89,6 +105,10 @@ def _add_scale(spec: mujoco.MjSpec, scale: ScaleSpec) -> None:
     body.add_site(name="scale_site", pos=[0, 0, -SCALE_HALF_HEIGHT_M])
     spec.add_sensor(name="scale_force", type=mujoco.mjtSensor.mjSENS_FORCE, objtype=mujoco.mjtObj.mjOBJ_SITE,
                     objname="scale_site")
+
+
+def _has_key(model: mujoco.MjModel, name: str) -> bool:
+    return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, name) >= 0
 
 
 @dataclass(frozen=True)
@@ -109,6 +129,19 @@ class World:
         self.spec = build_spec(self.scene)
         self.model = self.spec.compile()
         self.data = mujoco.MjData(self.model)
+        self.arm: ArmDevice | None = None
+        self.tactile: TactileDevice | None = None
+        self.audio: AudioDevice | None = None
+        if self.scene.arm is not None:
+            home = self.model.key(ARM_PREFIX + "home") if _has_key(self.model, ARM_PREFIX + "home") else None
+            if home is not None:
+                mujoco.mj_resetDataKeyframe(self.model, self.data, home.id)
+            mujoco.mj_forward(self.model, self.data)
+            self.arm = ArmDevice(self.model, self.data, self.scene.arm)
+            if self.scene.arm == "ufactory_850":
+                hardness = {o.name: float(o.shore00) for o in self.scene.objects}
+                self.tactile = TactileDevice(self.model, self.data, hardness, seed=self.scene.seed)
+                self.audio = AudioDevice(self.model, hardness, seed=self.scene.seed)
         mujoco.mj_forward(self.model, self.data)
         self._camera: RgbdCamera | None = None
         self._rng = np.random.default_rng(self.scene.seed)
@@ -118,8 +151,18 @@ class World:
         return float(self.data.time)
 
     def step(self, seconds: float) -> None:
-        for _ in range(max(1, round(seconds / self.model.opt.timestep))):
-            mujoco.mj_step(self.model, self.data)
+        """Advance physics; with an arm, in control ticks (controller update, then its physics steps)."""
+        if self.arm is None:
+            for _ in range(max(1, round(seconds / self.model.opt.timestep))):
+                mujoco.mj_step(self.model, self.data)
+            return
+        controller = self.arm.controller
+        for _ in range(max(1, round(seconds / controller.control_dt))):
+            controller.step()
+            for _ in range(controller.substeps):
+                mujoco.mj_step(self.model, self.data)
+                if self.audio is not None:
+                    self.audio.observe(self.data)  # contact speeds right after the step, as impacts need
 
     def settle(self, seconds: float = 0.5) -> None:
         """Let objects come to rest on the table."""

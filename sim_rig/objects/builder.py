@@ -11,13 +11,10 @@ from sim_rig.objects import geometry
 from sim_rig.objects.catalogue import REFERENCE_RGB, kind
 from sim_rig.scene import SceneObject
 
-# Contact softness for the physics (resting, pushing): softer produce yields more under load. The
-# GelSight image itself comes from the hardness model in sim_rig/tactile, not from this.
-HARD_TIMECONST_S, SOFT_TIMECONST_S = 0.004, 0.02
-
-
-def _timeconst(shore00: float) -> float:
-    return float(np.interp(shore00, [20, 95], [SOFT_TIMECONST_S, HARD_TIMECONST_S]))
+# Stiff contacts for resting on the table and being pushed: an object must not sink into the table
+# when pressed. The give of a press is the gel pad's contact (world.PAD_SOLREF) and the tactile
+# image's hardness model, not this.
+OBJECT_SOLREF = [0.004, 1.0]
 
 
 def _yaw_quat(yaw_deg: float) -> list[float]:
@@ -46,7 +43,7 @@ def add_object(spec: mujoco.MjSpec, obj: SceneObject) -> mujoco.MjsBody:
     length, width = obj.length_mm / 1000, obj.width_mm / 1000
     body = spec.worldbody.add_body(name=obj.name, quat=_yaw_quat(obj.yaw_deg))
     body.add_freejoint(name=f"{obj.name}_free")
-    solref = [_timeconst(obj.shore00), 1.0]
+    solref = OBJECT_SOLREF
     if obj.is_reference:
         rgb = tuple(np.array(REFERENCE_RGB) * (0.8 + 0.4 * obj.shore00 / 100))
         material = _material(spec, obj, rgb, 0.0)  # type: ignore[arg-type]

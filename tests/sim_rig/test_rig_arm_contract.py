@@ -1,0 +1,76 @@
+"""The simulated arm over Zenoh: moves on the simulated clock, typed refusals, and the pad's streams."""
+
+from __future__ import annotations
+
+import asyncio
+
+import numpy as np
+import pytest
+
+from schemas.base import Pose, Quaternion, Vector3
+from schemas.rig import RigArmMove, RigArmStop, SceneLoad, TruthQuery
+from schemas.topics import (
+    RIG_ARM_MOVE,
+    RIG_ARM_STATE,
+    RIG_ARM_STOP,
+    RIG_AUDIO,
+    RIG_SCENE_LOAD,
+    RIG_TACTILE,
+    RIG_TRUTH_GET,
+    RIG_WRENCH,
+)
+from services.core import BadRequest, Node
+from services.tactile.metrics import ssim_volume
+from tests.conftest import Bus, wait_alive
+
+pytestmark = pytest.mark.slow
+DOWN = Quaternion(w=0.0, x=1.0, y=0.0, z=0.0)  # tool z pointing down
+
+
+def above(x: float, y: float, z: float) -> Pose:
+    return Pose(position=Vector3(x=x, y=y, z=z), orientation=DOWN)
+
+
+@pytest.fixture
+async def rig(bus: Bus, node: Node) -> None:
+    bus.spawn("-m", "sim_rig", env={"TACTEX_RIG_MODE": "fast", "TACTEX_RIG_SCENE": "reference_cubes"})
+    await wait_alive(node, "rig", timeout=30)
+
+
+async def test_pressing_a_sphere_shows_in_tactile_wrench_and_state(rig: None, node: Node) -> None:
+    truth = await node.call(RIG_TRUTH_GET, TruthQuery())
+    sphere = next(o for o in truth.objects if o.name == "sphere_0")
+    top = sphere.pose.position.z + 0.0175  # a 35 mm sphere
+    x, y = sphere.pose.position.x, sphere.pose.position.y
+    moved = await node.call(RIG_ARM_MOVE, RigArmMove(pose=above(x, y, top + 0.02), tool_down=True), arm="main")
+    assert moved.completed and abs(moved.tcp.position.z - (top + 0.02)) < 0.001
+    frames = node.subscribe(RIG_TACTILE, sensor="gelsight")
+    reference = (await asyncio.wait_for(frames.recv(), 10)).image
+
+    await node.call(RIG_ARM_MOVE, RigArmMove(pose=above(x, y, top - 0.003), tool_down=True, speed_mps=0.01), arm="main")
+    await asyncio.sleep(0.3)
+    pressed = await asyncio.wait_for(frames.recv(), 10)
+    assert pressed.image.shape == (512, 512, 3)
+    assert ssim_volume(reference, pressed.image) < 0.96  # TactEx's contact threshold
+    wrench = await asyncio.wait_for(node.subscribe(RIG_WRENCH, sensor="wrist").recv(), 10)
+    assert np.linalg.norm(wrench.force) > 1.0
+    state = await asyncio.wait_for(node.subscribe(RIG_ARM_STATE, arm="main").recv(), 10)
+    assert len(state.joints.position) == 6 and not state.moving
+    audio = await asyncio.wait_for(node.subscribe(RIG_AUDIO, mic="gripper").recv(), 10)
+    assert audio.sample_rate == 44100 and audio.pcm.shape[1] == 1 and np.isfinite(audio.pcm).all()
+    stopped = await node.call(RIG_ARM_STOP, RigArmStop(), arm="main")
+    assert stopped.completed
+
+
+async def test_out_of_workspace_is_refused_with_a_typed_error(rig: None, node: Node) -> None:
+    with pytest.raises(BadRequest, match="WorkspaceError|workspace") as info:
+        await node.call(RIG_ARM_MOVE, RigArmMove(pose=above(1.5, 0.0, 0.2)), arm="main")
+    assert info.value.details["reason"] == "WorkspaceError"
+
+
+async def test_scene_without_an_arm_refuses_moves(rig: None, node: Node) -> None:
+    from services.core import Conflict
+
+    await node.call(RIG_SCENE_LOAD, SceneLoad(text="arm: null\nobjects: [{kind: lime, x: -0.1, y: -0.45}]"))
+    with pytest.raises(Conflict, match="no arm"):
+        await node.call(RIG_ARM_MOVE, RigArmMove(pose=above(0.3, 0.0, 0.2)), arm="main")
