@@ -35,6 +35,7 @@ compose-check:
 
 bench: venv
 	$(BIN)/python -m benchmarks.bus
+	$(BIN)/python -m benchmarks.rig
 
 clean:
 	rm -rf $(VENV) var .pytest_cache

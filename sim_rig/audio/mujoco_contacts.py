@@ -30,6 +30,11 @@ class _Slide:
     steps: int = 0
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise a × b for N×3 arrays; np.cross costs ~10× more on the few rows of one step."""
+    return a[:, [1, 2, 0]] * b[:, [2, 0, 1]] - a[:, [2, 0, 1]] * b[:, [1, 2, 0]]
+
+
 class ContactEventSource:
     """Turns the contacts of the geoms a microphone listens to into `ContactEvent`s.
 
@@ -150,7 +155,7 @@ class ContactEventSource:
             body = m.geom_bodyid[geoms[:, side]]
             cvel = data.cvel[body]  # [ω, v] at the subtree centre of mass of each body's root
             com = data.subtree_com[m.body_rootid[body]]
-            vel.append(cvel[:, 3:] + np.cross(cvel[:, :3], pos - com))
+            vel.append(cvel[:, 3:] + _cross(cvel[:, :3], pos - com))
         rel = vel[0] - vel[1]
         # The contact normal points from geom1 to geom2: geom1 approaches while rel·n > 0.
         vn = -np.einsum("ij,ij->i", rel, frame[:, 0])

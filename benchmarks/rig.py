@@ -1,0 +1,96 @@
+"""Rig benchmark: camera and tactile frame rates, the probe's real-time factor, one press's wall time.
+
+    python -m benchmarks.rig        # or: make bench-rig
+
+Prints a table, then one JSON object as the last line, and writes docs/results/rig.md and rig.json.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import numpy as np  # noqa: E402
+
+from benchmarks import results  # noqa: E402
+from sim_rig.press import press, top_of  # noqa: E402
+from sim_rig.rig import scene_from_setting  # noqa: E402
+from sim_rig.world import World  # noqa: E402
+
+TARGETS = {"rgbd_fps": 60.0, "tactile_fps": 50.0, "probe_rtf": 5.0, "press_s": 0.5}
+
+
+def rgbd_fps(world: World, n: int = 120) -> float:
+    world.render_rgbd()  # warm-up: GL context, buffers
+    started = time.perf_counter()
+    for _ in range(n):
+        world.render_rgbd()
+    return n / (time.perf_counter() - started)
+
+
+def tactile_fps(world: World, n: int = 100) -> float:
+    """Frames/s of the GelSight device with the pad pressed into an object (ray cast + render)."""
+    world.tactile.frame()
+    started = time.perf_counter()
+    for _ in range(n):
+        world.tactile.frame()
+    return n / (time.perf_counter() - started)
+
+
+def press_wall_s(world: World, repeats: int = 5) -> float:
+    """Wall time of the tactile work of one press: a reference and 8 frames (median of repeats)."""
+    times = []
+    for _ in range(repeats):
+        started = time.perf_counter()
+        world.tactile.reference()
+        for _ in range(9):
+            world.tactile.frame()
+        times.append(time.perf_counter() - started)
+    return float(np.median(times))
+
+
+def main() -> int:
+    world = World(scene_from_setting("fruit_market"))
+    world.settle(0.5)
+    camera = rgbd_fps(world)
+    name = world.scene.objects[0].name
+    started = time.perf_counter()
+    result = press(world, name)  # the whole probe in fast mode: hover, search, 8 frames, retract
+    probe_wall = time.perf_counter() - started
+    # Hold the pad in the last pressed pose for the tactile figures.
+    top = top_of(world, name)
+    from sim_rig.control.cartesian import tool_down
+
+    world.arm.controller.move_to(tool_down(top + [0, 0, -result.depths_mm[-1] / 1000]))
+    while not world.arm.controller.done:
+        world.step(0.02)
+    figures = {
+        "rgbd_fps": round(camera, 1),
+        "tactile_fps": round(tactile_fps(world), 1),
+        "probe_rtf": round(result.sim_s / probe_wall, 2),
+        "probe_sim_s": round(result.sim_s, 2),
+        "probe_wall_s": round(probe_wall, 2),
+        "press_s": round(press_wall_s(world), 3),
+    }
+    passed = {k: (figures[k] < v if k == "press_s" else figures[k] >= v) for k, v in TARGETS.items()}
+    rows = [("metric", "measured", "target", "result"),
+            ("RGB-D frames/s (640x480, noise on)", f"{figures['rgbd_fps']}", ">= 60", ""),
+            ("tactile frames/s (512x512, in contact)", f"{figures['tactile_fps']}", ">= 50", ""),
+            ("probe real-time factor (fast mode)", f"{figures['probe_rtf']}x", ">= 5x", ""),
+            ("  probe: simulated / wall s", f"{figures['probe_sim_s']} / {figures['probe_wall_s']}", "", "info"),
+            ("one 8-frame press, tactile work (s)", f"{figures['press_s']}", "< 0.5", "")]
+    for i, key in enumerate(["rgbd_fps", "tactile_fps", "probe_rtf"], start=1):
+        rows[i] = (*rows[i][:3], "PASS" if passed[key] else "FAIL")
+    rows[5] = (*rows[5][:3], "PASS" if passed["press_s"] else "FAIL")
+    figures["passed"] = passed
+    print(results.format_table(rows))
+    results.save("rig", rows, figures, f"probe of {name} in scene fruit_market; MuJoCo rendering via EGL")
+    print(json.dumps(figures))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,38 @@
+"""`tactex rig ...`: the MuJoCo rig from the command line."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+app = typer.Typer(help="The MuJoCo rig: scenes and what its devices see.", no_args_is_help=True)
+
+
+@app.command()
+def view(out: Annotated[Path, typer.Option(help="folder for the PNGs")] = Path("var/rig_view"),
+         scene: Annotated[str | None, typer.Option(help="a shipped scene name or a YAML/JSON file")] = None,
+         seed: Annotated[int, typer.Option(help="generate a scene from this seed (when no --scene)")] = 0,
+         objects: Annotated[int, typer.Option(help="objects in a generated scene")] = 4,
+         target: Annotated[str | None, typer.Option(help="object to press and tap (default: the first)")] = None,
+         ) -> None:
+    """Write camera.png, depth.png, a tactile press strip and a tap's spectrogram for one scene."""
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    from sim_rig.rig import scene_from_setting  # imports mujoco: after MUJOCO_GL is set
+    from sim_rig.scene import generate
+    from sim_rig.view import write_views
+
+    chosen = scene_from_setting(scene) if scene else generate(seed, objects)
+    for path in write_views(chosen, out, target):
+        print(path)
+
+
+@app.command("scenes")
+def list_scenes() -> None:
+    """The shipped scene names."""
+    from sim_rig.settings import SCENES_DIR
+
+    for path in sorted(SCENES_DIR.glob("*.yaml")):
+        print(path.stem)
