@@ -10,6 +10,7 @@ import numpy as np
 
 from services.tactile.metrics import detect_markers, is_contact, marker_displacement, ssim_volume
 from sim_rig.control.cartesian import tool_down
+from sim_rig.touch import OBJECT_GROUP
 from sim_rig.world import World
 
 STEP_MM = 0.25
@@ -26,12 +27,14 @@ class Press:
 
 
 def top_of(world: World, name: str) -> np.ndarray:
-    """The highest point of an object (ray cast straight down at its position)."""
+    """The highest point of an object (ray cast straight down at its position; the arm is not seen)."""
     body = world.model.body(name).id
     x, y, _ = world.data.xpos[body]
     geomid = np.zeros(1, np.int32)
-    dist = mujoco.mj_ray(world.model, world.data, np.array([x, y, 0.5]), np.array([0.0, 0.0, -1.0]), None, 1, -1,
-                         geomid)
+    groups = np.zeros(6, np.uint8)
+    groups[OBJECT_GROUP] = 1
+    dist = mujoco.mj_ray(world.model, world.data, np.array([x, y, 0.5]), np.array([0.0, 0.0, -1.0]), groups, 1,
+                         -1, geomid)
     return np.array([x, y, 0.5 - dist])
 
 

@@ -25,6 +25,7 @@ CAMERA_NAME = "table_cam"
 # RealSense D435 colour stream: fy ≈ 615 px at 640×480 and ≈ 922 px at 1280×720 (≈ 42.6° vertical).
 D435_FY = {"640x480": 615.0, "1280x720": 922.0}
 PHYSICS_DT_S = 0.001
+NOISE_BANK = 4  # depth-noise frames drawn once per world
 
 
 def _look_at(position: np.ndarray, target: np.ndarray) -> list[float]:
@@ -145,6 +146,7 @@ class World:
         mujoco.mj_forward(self.model, self.data)
         self._camera: RgbdCamera | None = None
         self._rng = np.random.default_rng(self.scene.seed)
+        self._noise_bank: np.ndarray | None = None
 
     @property
     def time(self) -> float:
@@ -180,14 +182,21 @@ class World:
         return rgb, depth
 
     def _depth_noise(self, depth: np.ndarray) -> np.ndarray:
-        """RealSense-like: σ_z ∝ z², and holes where depth jumps (object edges)."""
-        sigma = self.scene.camera.depth_noise_at_1m_m * depth**2
-        noisy = depth + self._rng.standard_normal(depth.shape, dtype=np.float32) * sigma
-        jump = np.zeros_like(depth, dtype=bool)
+        """RealSense-like: σ_z ∝ z², and holes where depth jumps (object edges).
+
+        Noise comes from a bank drawn once and shifted at random per frame: drawing 300 k fresh normals
+        per frame would cost more than rendering it.
+        """
+        if self._noise_bank is None or self._noise_bank.shape[1:] != depth.shape:
+            self._noise_bank = self._rng.standard_normal((NOISE_BANK, *depth.shape), dtype=np.float32)
+        i, dy, dx = self._rng.integers((NOISE_BANK, *depth.shape))
+        unit = np.roll(self._noise_bank[i], (dy, dx), axis=(0, 1))
+        noisy = depth + unit * (self.scene.camera.depth_noise_at_1m_m * depth * depth)
+        jump = np.zeros(depth.shape, dtype=bool)
         jump[:, 1:] |= np.abs(np.diff(depth, axis=1)) > 0.02
         jump[1:, :] |= np.abs(np.diff(depth, axis=0)) > 0.02
-        noisy[jump & (self._rng.random(depth.shape) < 0.7)] = 0.0
-        return noisy.astype(np.float32)
+        noisy[jump & (unit > -0.5)] = 0.0  # ~70 % of edge pixels drop out, as on the sensor
+        return noisy.astype(np.float32, copy=False)
 
     def scale_grams(self) -> float:
         """The scale's reading: load on the platform in grams, tared, noisy and quantised like a real one."""

@@ -35,6 +35,9 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a[:, [1, 2, 0]] * b[:, [2, 0, 1]] - a[:, [2, 0, 1]] * b[:, [1, 2, 0]]
 
 
+SLIP_EVERY = 4  # physics steps between slip samples of a contact that persists (the mean is what counts)
+
+
 class ContactEventSource:
     """Turns the contacts of the geoms a microphone listens to into `ContactEvent`s.
 
@@ -63,6 +66,7 @@ class ContactEventSource:
         self._inv_radius = np.where(curved, 1.0 / np.maximum(model.geom_size[:, 0], 1e-6), 0.0)
         self._default_radius = default_radius_m
         self._force = np.zeros(6)
+        self._steps = 0
         self._active: set[tuple[int, int]] = set()
         self._slides: dict[tuple[int, int], _Slide] = {}
         self._impacts: list[ContactEvent] = []
@@ -86,7 +90,10 @@ class ContactEventSource:
             geoms = np.asarray(data.contact.geom[:ncon])
             rows = np.flatnonzero(self._listen[geoms].any(axis=1))
         else:
-            rows = np.empty(0, dtype=np.int64)
+            geoms, rows = np.empty((0, 2), dtype=np.int64), np.empty(0, dtype=np.int64)
+        self._steps += 1
+        if self._steps % SLIP_EVERY and self._unchanged(geoms, rows):
+            return  # the same pairs as last step: no impact possible; slip is sampled every SLIP_EVERY steps
         if rows.size:
             rel_n, rel_t = self._relative_velocity(data, rows)
             for r, vn, vt in zip(rows.tolist(), rel_n.tolist(), rel_t.tolist(), strict=True):
@@ -106,6 +113,10 @@ class ContactEventSource:
                 slide.slip_sum += slip
                 slide.steps += 1
         self._active = set(pairs)
+
+    def _unchanged(self, geoms: np.ndarray, rows: np.ndarray) -> bool:
+        keys = {(g1, g2) if self._listen[g1] else (g2, g1) for g1, g2 in geoms[rows].tolist()} if rows.size else set()
+        return keys == self._active
 
     def pop_events(self, duration_s: float, time_s: float | None = None) -> list[ContactEvent]:
         """Impacts since the last call, plus one scrape per sliding pair covering the control step."""

@@ -81,3 +81,19 @@ def test_scale_weighs_what_rests_on_it() -> None:
     assert abs(empty.scale_grams()) < 0.2
     with pytest.raises(LookupError):
         World(Scene()).scale_grams()
+
+
+def test_camera_truth_projects_objects_onto_their_pixels() -> None:
+    scene = Scene(seed=3, objects=[SceneObject(kind="orange", x=-0.20, y=-0.40),
+                                   SceneObject(kind="lime", x=0.02, y=-0.55)])
+    world = World(scene)
+    world.settle(0.3)
+    _, depth = world.render_rgbd(noise=False)
+    camera_T_base = np.linalg.inv(world.camera_truth())
+    fx, fy, cx, cy = world.intrinsics()
+    for truth in world.truth():
+        p = camera_T_base @ np.array([*truth.position, 1.0])
+        u, v = fx * p[0] / p[2] + cx, fy * p[1] / p[2] + cy
+        # The object's centre lies inside it: the surface seen at that pixel is nearer than the centre.
+        seen = depth[int(round(v)), int(round(u))]
+        assert 0 < p[2] - seen < 0.05, truth.name

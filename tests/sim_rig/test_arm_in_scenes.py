@@ -1,0 +1,54 @@
+"""The arm in generated scenes: it reaches above every object within 1 mm, and presses tell hardness."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from services.tactile.metrics import detect_markers, marker_displacement, ssim_volume
+from sim_rig.control.cartesian import tool_down
+from sim_rig.press import press, top_of
+from sim_rig.scene import Scene, SceneObject, generate
+from sim_rig.world import World
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_the_arm_reaches_every_object_of_a_generated_scene(seed: int) -> None:
+    world = World(generate(seed, 5))
+    world.settle(0.3)
+    controller = world.arm.controller
+    for obj in world.scene.objects:
+        target = top_of(world, obj.name) + [0, 0, 0.01]  # hovering 10 mm above its top
+        controller.move_to(tool_down(target))
+        while not controller.done:
+            world.step(0.02)
+        reached = controller.site_pose().translation()
+        assert controller.error is None, obj.name
+        assert np.linalg.norm(reached - target) < 0.001, obj.name
+
+
+def test_a_soft_and_a_hard_object_of_one_shape_press_differently() -> None:
+    def last_frame(shore00: float) -> tuple[float, float]:
+        world = World(Scene(objects=[SceneObject(kind="sphere", shore00=shore00, length_mm=40, x=-0.1, y=-0.45)]))
+        world.settle(0.3)
+        world.arm.controller.move_to(tool_down(top_of(world, "sphere_0") + [0, 0, 0.02]))
+        while not world.arm.controller.done:
+            world.step(0.02)
+        reference = world.tactile.frame().image
+        world.arm.controller.move_to(tool_down(top_of(world, "sphere_0") - [0, 0, 0.003]))
+        while not world.arm.controller.done:
+            world.step(0.02)
+        image = world.tactile.frame().image
+        return ssim_volume(reference, image), marker_displacement(detect_markers(reference), detect_markers(image))
+
+    soft_ssim, soft_px = last_frame(30)
+    hard_ssim, hard_px = last_frame(90)
+    # Same 3 mm press: the hard sphere imprints the gel far more (it takes the gel's share).
+    assert hard_ssim < soft_ssim - 0.01
+    assert hard_px > soft_px + 1.0
+
+
+def test_press_needs_the_gelsight_arm() -> None:
+    world = World(Scene(arm=None, objects=[SceneObject(kind="lime", x=-0.1, y=-0.45)]))
+    with pytest.raises(ValueError, match="GelSight arm"):
+        press(world, "lime_0")
