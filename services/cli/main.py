@@ -10,10 +10,9 @@ from typing import Annotated
 import typer
 
 from services.cli import bus_commands, rig_commands, schema_commands
+from services.cli.docs import replace_section
 from services.core.errors import ServiceError
 from services.core.runtime import run_loop
-
-TOPICS_START, TOPICS_END = "<!-- topics:start -->", "<!-- topics:end -->"
 
 app = typer.Typer(help="TactEx platform: robot software that sees, hears and feels.", no_args_is_help=True,
                   add_completion=False, pretty_exceptions_enable=False)
@@ -71,9 +70,7 @@ def topics(write: Annotated[Path | None, typer.Option(help="rewrite the tables b
     if write is None:
         print(bus_commands.topic_table())
         return
-    text = write.read_text()
-    start, end = text.index(TOPICS_START) + len(TOPICS_START), text.index(TOPICS_END)
-    write.write_text(text[:start] + "\n" + bus_commands.topic_table() + "\n" + text[end:])
+    replace_section(write, "topics", bus_commands.topic_table())
 
 
 @app.command()

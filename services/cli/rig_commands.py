@@ -8,6 +8,8 @@ from typing import Annotated
 
 import typer
 
+from services.cli.docs import replace_section
+
 app = typer.Typer(help="The MuJoCo rig: scenes and what its devices see.", no_args_is_help=True)
 
 
@@ -27,6 +29,18 @@ def view(out: Annotated[Path, typer.Option(help="folder for the PNGs")] = Path("
     chosen = scene_from_setting(scene) if scene else generate(seed, objects)
     for path in write_views(chosen, out, target):
         print(path)
+
+
+@app.command()
+def catalogue(write: Annotated[Path | None, typer.Option(help="rewrite the table between the catalogue markers")]
+              = None) -> None:
+    """The produce catalogue: shapes, sizes, ripeness stages and their Shore 00 bands."""
+    from sim_rig.objects.catalogue import markdown_table
+
+    if write is None:
+        print(markdown_table())
+    else:
+        replace_section(write, "catalogue", markdown_table())
 
 
 @app.command("scenes")

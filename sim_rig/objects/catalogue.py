@@ -132,3 +132,15 @@ def kind(name: str) -> Kind:
     if name not in PRODUCE:
         raise CatalogueError(f"unknown produce kind {name!r}; known: {sorted(PRODUCE)}")
     return PRODUCE[name]
+
+
+def markdown_table() -> str:
+    """The catalogue as a markdown table (sim_rig/README.md shows it; `tactex rig catalogue` prints it)."""
+    rows = ["| kind | shape | length × width (mm) | stages: Shore 00 |", "|---|---|---|---|"]
+    for k in PRODUCE.values():
+        stages = "; ".join(f"{s.name} {s.shore00[0]:g}–{s.shore00[1]:g}" for s in k.stages)
+        shape = "curved ridged tube" if k.shape == "banana" else k.profile + (f", {k.lobes} lobes" if k.lobes else "")
+        pose = "" if k.lying else ", standing"
+        size = f"{k.length_mm[0]:g}–{k.length_mm[1]:g} × {k.width_mm[0]:g}–{k.width_mm[1]:g}"
+        rows.append(f"| {k.name} | {shape}{pose} | {size} | {stages} |")
+    return "\n".join(rows)
