@@ -39,3 +39,15 @@ class ContactState(Message):
     in_contact: bool
     ssim: float
     marker_displacement_px: float
+
+
+class SetReference(Message):
+    """Take the sensor's next frame as the no-contact reference that contact is judged against."""
+
+    sensor: str = "gelsight"
+
+
+class ReferenceSet(Message):
+    stamp: Stamp
+    sensor: str
+    markers: int = Field(ge=0, description="markers detected in the reference")

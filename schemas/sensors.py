@@ -108,3 +108,18 @@ class DepthFilterRequest(Message):
 
 
 SensorKind = Literal["camera", "tactile", "audio", "scale", "wrench"]
+
+
+class AudioWindowRequest(Message):
+    """The last `seconds` of a microphone, resampled (MULSA uses 3 s at 16 kHz)."""
+
+    mic: str = "gripper"
+    seconds: float = Field(3.0, gt=0, le=30)
+    sample_rate: int = Field(16000, gt=0)
+
+
+class ExtrinsicsUpdate(Message):
+    """A new base_T_camera from calibration; the sensors service stores it and publishes it with frames."""
+
+    camera: str = "table"
+    transform: Transform

@@ -17,11 +17,11 @@ from pydantic import BaseModel
 
 from schemas.analysis import AnalysisAnswer, AnalysisPlan, AnalysisRequest, AnswerRequest
 from schemas.arm import ArmCommandRequest, ArmResult, ArmState, EStop
-from schemas.base import KEY_CHUNK
+from schemas.base import KEY_CHUNK, Transform
 from schemas.hardness import HardnessRequest, HardnessResult
 from schemas.health import HealthQuery, ServiceHealth
 from schemas.jobs import JobEvent, JobList, JobListQuery, JobQuery, JobStatus, JobSubmitted
-from schemas.perception import ContactState, Detections, DetectRequest
+from schemas.perception import ContactState, Detections, DetectRequest, ReferenceSet, SetReference
 from schemas.rig import (
     RigArmMove,
     RigArmMoveResult,
@@ -35,7 +35,16 @@ from schemas.rig import (
     Truth,
     TruthQuery,
 )
-from schemas.sensors import AudioChunk, DepthFilterRequest, RgbdFrame, ScaleReading, TactileFrame, Wrench
+from schemas.sensors import (
+    AudioChunk,
+    AudioWindowRequest,
+    DepthFilterRequest,
+    ExtrinsicsUpdate,
+    RgbdFrame,
+    ScaleReading,
+    TactileFrame,
+    Wrench,
+)
 
 T = TypeVar("T", bound=BaseModel)
 Req = TypeVar("Req", bound=BaseModel)
@@ -137,6 +146,12 @@ HEALTH = Query("health", "tactex/{robot}/health/{service}/{instance}", HealthQue
                "every service instance answers", timeout_s=1.0)
 DEPTH_FILTERED = Query("sensors.depth_filtered", "tactex/{robot}/sensors/camera/{camera}/filtered",
                        DepthFilterRequest, RgbdFrame, "per-pixel median depth over the last N frames", 5.0)
+AUDIO_WINDOW = Query("sensors.audio_window", "tactex/{robot}/sensors/audio/{mic}/window", AudioWindowRequest,
+                     AudioChunk, "the last seconds of a microphone, resampled")
+SET_EXTRINSICS = Query("sensors.set_extrinsics", "tactex/{robot}/sensors/camera/{camera}/extrinsics",
+                       ExtrinsicsUpdate, Transform, "store a calibrated base_T_camera")
+TACTILE_REFERENCE = Query("tactile.reference", "tactex/{robot}/tactile/{sensor}/reference", SetReference,
+                          ReferenceSet, "take the next frame as the contact reference", timeout_s=3.0)
 ARM_COMMAND = Query("arm.command", "tactex/{robot}/arm/{arm}/command", ArmCommandRequest, ArmResult,
                     "move-to, probe, delta step, home, stop", timeout_s=60.0)
 DETECT = Query("segmentation.detect", "tactex/{robot}/segmentation/detect", DetectRequest, Detections,

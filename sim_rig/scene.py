@@ -113,6 +113,8 @@ class Scene(_Model):
     scale: ScaleSpec | None = None
     arm: Literal["ufactory_850", "franka_panda"] | None = Field(
         "ufactory_850", description="mounted at the base-frame origin on the table; None: no arm")
+    arm_tool: Literal["gelsight", "charuco"] = Field(
+        "gelsight", description="what the uFactory carries: the GelSight, or the calibration board")
     objects: list[SceneObject] = Field(default_factory=list)
 
     def resolve(self) -> Scene:

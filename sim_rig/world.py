@@ -75,7 +75,7 @@ def build_spec(scene: Scene) -> mujoco.MjSpec:
     if scene.scale is not None:
         _add_scale(spec, scene.scale)
     if scene.arm is not None:
-        _add_arm(spec, scene.arm)
+        _add_arm(spec, scene.arm, scene.arm_tool)
     for obj in scene.objects:
         add_object(spec, obj)
     return spec
@@ -87,10 +87,12 @@ SCALE_HALF_HEIGHT_M = 0.008
 PAD_SOLREF = (-2500.0, -60.0)
 
 
-def _add_arm(spec: mujoco.MjSpec, name: str) -> None:
+def _add_arm(spec: mujoco.MjSpec, name: str, tool: str) -> None:
     frame = spec.worldbody.add_frame(pos=[0.0, 0.0, 0.0])
-    spec.attach(load_spec(name), prefix=ARM_PREFIX, frame=frame)
-    if name == "ufactory_850":
+    arm = load_spec(name, "charuco" if tool == "charuco" and name == "ufactory_850" else None)
+    arm.compile()  # settles an edited spec's keyframes, so attaching namespaces them correctly
+    spec.attach(arm, prefix=ARM_PREFIX, frame=frame)
+    if name == "ufactory_850" and tool == "gelsight":
         pad = spec.geom(ARM_PREFIX + GEL_PAD_GEOM)
         pad.solref = list(PAD_SOLREF)
         pad.priority = 1  # the pad's contact parameters win over the object's
@@ -139,7 +141,7 @@ class World:
                 mujoco.mj_resetDataKeyframe(self.model, self.data, home.id)
             mujoco.mj_forward(self.model, self.data)
             self.arm = ArmDevice(self.model, self.data, self.scene.arm)
-            if self.scene.arm == "ufactory_850":
+            if self.scene.arm == "ufactory_850" and self.scene.arm_tool == "gelsight":
                 hardness = {o.name: float(o.shore00) for o in self.scene.objects}
                 self.tactile = TactileDevice(self.model, self.data, hardness, seed=self.scene.seed)
                 self.audio = AudioDevice(self.model, hardness, seed=self.scene.seed)
