@@ -36,6 +36,7 @@ compose-check:
 bench: venv
 	$(BIN)/python -m benchmarks.bus
 	$(BIN)/python -m benchmarks.rig
+	$(BIN)/python -m benchmarks.contact
 
 clean:
 	rm -rf $(VENV) var .pytest_cache

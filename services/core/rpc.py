@@ -127,6 +127,10 @@ class Responder(Generic[Req, Rep]):
             self._queryable.undeclare()
 
 
+class _NoReplyInTime(RequestTimeout):
+    """Zenoh ended the query at its timeout (as opposed to a responder answering a typed timeout)."""
+
+
 def _decode_reply(reply: zenoh.Reply, model: type[Rep]) -> tuple[str, Rep | ServiceError]:
     if reply.ok is not None:
         key = str(reply.ok.key_expr)
@@ -141,7 +145,7 @@ def _decode_reply(reply: zenoh.Reply, model: type[Rep]) -> tuple[str, Rep | Serv
         # Zenoh's own errors (e.g. b"Timeout") are plain bytes.
         text = payload.decode(errors="replace")
         if text.lower() == "timeout":
-            return "", RequestTimeout("no reply in time")
+            return "", _NoReplyInTime("no reply in time")
         return "", InternalError(text)
 
 
@@ -196,7 +200,7 @@ async def request(session: zenoh.Session, query: Query[Req, Rep], key: str, requ
         if not isinstance(result, ServiceError):
             return result
     for _, result in replies:
-        if not isinstance(result, RequestTimeout):
+        if not isinstance(result, _NoReplyInTime):  # the responder's own typed error, timeouts included
             raise result
     waited = time.monotonic() - started
     if replies:

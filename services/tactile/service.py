@@ -1,0 +1,44 @@
+"""The tactile service: contact state for every GelSight frame, against a reference taken on request."""
+
+from __future__ import annotations
+
+import asyncio
+
+from schemas.perception import ContactState, ReferenceSet, SetReference
+from schemas.topics import CONTACT_STATE, TACTILE_FRAME, TACTILE_REFERENCE
+from services.core import BadRequest, Node, RequestTimeout
+from services.tactile.contact import ContactDetector
+from services.tactile.settings import TactileSettings
+
+
+async def main(node: Node, settings: TactileSettings | None = None) -> None:
+    settings = settings or TactileSettings()
+    detector = ContactDetector()
+    waiting: list[asyncio.Future] = []  # reference requests waiting for the next frame
+    state = node.publisher(CONTACT_STATE, sensor=settings.sensor)
+
+    async def take_reference(request: SetReference) -> ReferenceSet:
+        if request.sensor != settings.sensor:
+            raise BadRequest(f"this tactile service serves {settings.sensor!r}, not {request.sensor!r}")
+        future: asyncio.Future = asyncio.get_running_loop().create_future()
+        waiting.append(future)
+        try:
+            return await asyncio.wait_for(future, settings.reference_timeout_s)
+        except TimeoutError as exc:
+            raise RequestTimeout(f"no frame from {settings.sensor} within {settings.reference_timeout_s:g} s") from exc
+
+    node.serve(TACTILE_REFERENCE, take_reference, sensor=settings.sensor)
+    node.set_health_check(lambda: ("ok", {"reference": detector.reference is not None}))
+    async for frame in node.subscribe(TACTILE_FRAME, sensor=settings.sensor):
+        if waiting:  # a requested reference is this frame, not one judged against the old reference
+            markers = detector.set_reference(frame.image)
+            for future in waiting:
+                if not future.done():
+                    future.set_result(ReferenceSet(stamp=frame.stamp, sensor=settings.sensor, markers=markers))
+            waiting.clear()
+            continue
+        # Frame work (~8 ms) runs off the loop so requests are answered meanwhile.
+        metrics = await asyncio.to_thread(detector.evaluate, frame.image)
+        if metrics is not None:
+            state.put(ContactState(stamp=frame.stamp, sensor=settings.sensor, in_contact=metrics.in_contact,
+                                   ssim=metrics.ssim, marker_displacement_px=metrics.marker_displacement_px))
