@@ -39,6 +39,15 @@ services:
       timeout: 5s
       retries: 10
 
+  tactile:
+    <<: *tactex-service
+    command: ["python", "-m", "services.tactile"]
+    healthcheck:
+      test: ["CMD", "tactex", "health-check", "tactile"]
+      interval: 5s
+      timeout: 5s
+      retries: 10
+
   orchestrator:
     <<: *tactex-service
     command: ["python", "-m", "services.orchestrator"]
@@ -72,7 +81,7 @@ services:
       <<: *tactex-env
       TACTEX_GATEWAY_HOST: 0.0.0.0
       TACTEX_GATEWAY_PORT: "8000"
-      TACTEX_GATEWAY_EXPECTED_SERVICES: rig,orchestrator,safety
+      TACTEX_GATEWAY_EXPECTED_SERVICES: rig,tactile,orchestrator,safety
     ports:
       - "8000:8000"
     depends_on:
