@@ -16,6 +16,7 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from pydantic import Field, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
@@ -58,6 +59,13 @@ class UpSettings(BaseSettings):
         return value
 
 
+def _write_line(logfile: Any, raw: bytes, text: str) -> None:
+    logfile.write(raw)
+    logfile.flush()
+    sys.stdout.write(text)
+    sys.stdout.flush()
+
+
 @dataclass
 class Child:
     name: str
@@ -84,10 +92,9 @@ class Child:
         assert process.stdout is not None
         with self.log_path.open("ab") as logfile:
             async for line in process.stdout:
-                logfile.write(line)
-                logfile.flush()
-                sys.stdout.write(f"{self.name:>13} | {line.decode(errors='replace')}")
-                sys.stdout.flush()
+                text = f"{self.name:>13} | {line.decode(errors='replace')}"
+                # Off the loop: a terminal or pipe that stops reading must not stall supervision.
+                await asyncio.to_thread(_write_line, logfile, line, text)
 
     @property
     def running(self) -> bool:
