@@ -22,6 +22,6 @@ RUN pip install -c constraints.txt .
 
 # The job store's volume mounts here; it must exist and belong to the service user before Docker
 # creates the named volume from it.
-RUN useradd --create-home tactex && mkdir -p /app/var/orchestrator /app/var/log && chown -R tactex /app/var
+RUN useradd --create-home tactex && mkdir -p /app/var/orchestrator /app/var/calibration /app/var/log && chown -R tactex /app/var
 USER tactex
 CMD ["tactex", "--help"]

@@ -39,6 +39,20 @@ services:
       timeout: 5s
       retries: 10
 
+  sensors:
+    <<: *tactex-service
+    command: ["python", "-m", "services.sensors"]
+    environment:
+      <<: *tactex-env
+      TACTEX_SENSORS_CALIBRATION_DIR: /app/var/calibration
+    volumes:
+      - calibration:/app/var/calibration
+    healthcheck:
+      test: ["CMD", "tactex", "health-check", "sensors"]
+      interval: 5s
+      timeout: 5s
+      retries: 10
+
   tactile:
     <<: *tactex-service
     command: ["python", "-m", "services.tactile"]
@@ -81,7 +95,7 @@ services:
       <<: *tactex-env
       TACTEX_GATEWAY_HOST: 0.0.0.0
       TACTEX_GATEWAY_PORT: "8000"
-      TACTEX_GATEWAY_EXPECTED_SERVICES: rig,tactile,orchestrator,safety
+      TACTEX_GATEWAY_EXPECTED_SERVICES: rig,sensors,tactile,orchestrator,safety
     ports:
       - "8000:8000"
     depends_on:
@@ -97,3 +111,4 @@ services:
 
 volumes:
   orchestrator-jobs:
+  calibration:

@@ -30,6 +30,7 @@ log = logging.getLogger(__name__)
 # name → module run with `python -m`. New services register here.
 SERVICE_MODULES: dict[str, str] = {
     "rig": "sim_rig",
+    "sensors": "services.sensors",
     "tactile": "services.tactile",
     "orchestrator": "services.orchestrator",
     "safety": "services.safety",
@@ -42,7 +43,7 @@ STABLE_AFTER_S = 30.0  # a child that ran this long starts its backoff afresh
 class UpSettings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="TACTEX_UP_", extra="ignore")
 
-    services: EnvList = Field(default_factory=lambda: ["rig", "tactile", "orchestrator", "safety", "gateway"])
+    services: EnvList = Field(default_factory=lambda: ["rig", "sensors", "tactile", "orchestrator", "safety", "gateway"])
     router: str = Field(DEFAULT_ROUTER, description="endpoint the router listens on and services connect to")
     startup_timeout_s: float = Field(60.0, gt=0)
     backoff_initial_s: float = Field(0.5, gt=0)
