@@ -64,7 +64,7 @@ async def main(node: Node, settings: RigSettings | None = None) -> None:
             if due(now, last["arm"], settings.arm_hz):
                 arm_state.put(arm.state(rig.stamp("base")))
                 last["arm"] = now
-            if due(now, last["wrench"], settings.arm_hz):
+            if world.tactile is not None and due(now, last["wrench"], settings.arm_hz):  # the pad's wrench
                 wrench.put(arm.wrench(rig.stamp(settings.wrench_sensor), settings.wrench_sensor))
                 last["wrench"] = now
         if world.tactile is not None and due(now, last["tactile"], settings.tactile_hz):

@@ -43,7 +43,7 @@ STABLE_AFTER_S = 30.0  # a child that ran this long starts its backoff afresh
 class UpSettings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="TACTEX_UP_", extra="ignore")
 
-    services: EnvList = Field(default_factory=lambda: ["rig", "sensors", "tactile", "orchestrator", "safety", "gateway"])
+    services: EnvList = Field(default_factory=lambda: list(SERVICE_MODULES), description="default: all, in order")
     router: str = Field(DEFAULT_ROUTER, description="endpoint the router listens on and services connect to")
     startup_timeout_s: float = Field(60.0, gt=0)
     backoff_initial_s: float = Field(0.5, gt=0)
