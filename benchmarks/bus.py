@@ -34,13 +34,13 @@ from typing import Any, Protocol
 import numpy as np
 import zenoh
 
-from benchmarks import results
 from schemas.base import Stamp
 from schemas.codec import decode, encode
 from schemas.health import HealthQuery
 from schemas.sensors import CameraIntrinsics, RgbdFrame
 from schemas.topics import CAMERA_RGBD, HEALTH, Delivery
 from services.core import Node
+from services.core import reports as results
 from services.core.router import RouterSettings, run_router
 from services.core.runtime import run_loop
 from services.core.session import zenoh_config

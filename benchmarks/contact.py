@@ -21,7 +21,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 from skimage.metrics import structural_similarity
 
-from benchmarks import results
+from services.core import reports as results
 from services.tactile.contact import measure
 from services.tactile.metrics import detect_markers
 

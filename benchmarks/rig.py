@@ -15,7 +15,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 import numpy as np  # noqa: E402
 
-from benchmarks import results  # noqa: E402
+from services.core import reports as results  # noqa: E402
 from sim_rig.press import press, top_of  # noqa: E402
 from sim_rig.rig import scene_from_setting  # noqa: E402
 from sim_rig.world import World  # noqa: E402

@@ -21,6 +21,7 @@ def calibrate(
     resolution: Annotated[str, typer.Option(help="world backend: camera resolution")] = "1280x720",
     arm: Annotated[str, typer.Option(help="bus backend: arm instance")] = "main",
     camera: Annotated[str, typer.Option(help="camera instance")] = "table",
+    results: Annotated[bool, typer.Option(help="also write docs/results/calibration.md and .json")] = False,
 ) -> None:
     """Move the board through random poses, detect it, solve hand-eye, store and print the result.
 
@@ -33,11 +34,12 @@ def calibrate(
     os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
     from services.core.runtime import run_loop
 
-    raise typer.Exit(run_loop(_calibrate(poses, seed, backend, out, resolution, arm, camera)))  # type: ignore[arg-type]
+    raise typer.Exit(run_loop(_calibrate(poses, seed, backend, out, resolution, arm, camera,  # type: ignore[arg-type]
+                                         results)))
 
 
 async def _calibrate(n: int, seed: int, backend: Literal["world", "bus"], out: Path, resolution: str, arm: str,
-                     camera: str) -> int:
+                     camera: str, write_results: bool = False) -> int:
     from services.calibration import (
         BusDriver,
         CalibrationRun,
@@ -89,13 +91,25 @@ async def _calibrate(n: int, seed: int, backend: Literal["world", "bus"], out: P
             rot_err = rotation_angle_deg(result.base_T_camera, truth)
             trans_err = translation_mm(result.base_T_camera, truth)
             print(f"error against the rig's truth: rotation {rot_err:.4f} deg, translation {trans_err:.3f} mm")
-        print(json.dumps({
+        figures = {
             "rotation_error_deg": None if rot_err is None else round(rot_err, 5),
             "translation_error_mm": None if trans_err is None else round(trans_err, 4),
             "poses_used": report.used, "poses_skipped": report.skipped,
             "residual_rotation_deg": transform.residual_rotation_deg,
             "residual_translation_mm": transform.residual_translation_mm,
-            "method": result.method, "seconds": round(time.perf_counter() - started, 2)}))
+            "method": result.method, "seconds": round(time.perf_counter() - started, 2)}
+        if write_results:
+            from services.core import reports
+
+            rows = [("figure", "value", "target"),
+                    ("rotation error vs truth (deg)", str(figures["rotation_error_deg"]), "< 0.5"),
+                    ("translation error vs truth (mm)", str(figures["translation_error_mm"]), "< 2"),
+                    ("poses used / skipped", f"{report.used} / {report.skipped}", ""),
+                    ("median residual (deg / mm)", f"{transform.residual_rotation_deg} / "
+                     f"{transform.residual_translation_mm}", ""),
+                    ("method", str(result.method), "")]
+            reports.save("calibration", rows, figures, f"backend {backend}, {n} poses, seed {seed}")
+        print(json.dumps(figures))
         return 0
     finally:
         await driver.close()

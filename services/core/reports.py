@@ -1,4 +1,4 @@
-"""Benchmark output: the readable table on stdout, and the same figures under `docs/results/`."""
+"""Evaluation output: a readable table, and the same figures as markdown and JSON under `docs/results/`."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import sys
 import time
 from pathlib import Path
 
-RESULTS_DIR = Path(__file__).resolve().parents[1] / "docs" / "results"
+RESULTS_DIR = Path("docs") / "results"  # relative to where the command runs: the repository root
 
 
 def format_table(rows: list[tuple[str, ...]]) -> str:
@@ -21,7 +21,8 @@ def format_table(rows: list[tuple[str, ...]]) -> str:
 def save(name: str, rows: list[tuple[str, ...]], figures: dict, notes: str = "") -> None:
     """Write `docs/results/<name>.md` (table, command, machine) and `<name>.json` (the figures)."""
     RESULTS_DIR.mkdir(parents=True, exist_ok=True)
-    command = " ".join(["python", *sys.orig_argv[1:]])
+    program = Path(sys.argv[0]).name
+    command = " ".join(["tactex", *sys.argv[1:]] if program == "tactex" else ["python", *sys.orig_argv[1:]])
     header, body = rows[0], rows[1:]
     table = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     table += ["| " + " | ".join(cell.replace("|", "\\|") for cell in row) + " |" for row in body]
