@@ -62,6 +62,18 @@ services:
       timeout: 5s
       retries: 10
 
+  arm:
+    <<: *tactex-service
+    command: ["python", "-m", "services.arm"]
+    environment:
+      <<: *tactex-env
+      TACTEX_ARM_BACKEND: sim  # xarm with TACTEX_ARM_XARM_IP for the real uFactory 850
+    healthcheck:
+      test: ["CMD", "tactex", "health-check", "arm"]
+      interval: 5s
+      timeout: 5s
+      retries: 10
+
   orchestrator:
     <<: *tactex-service
     command: ["python", "-m", "services.orchestrator"]
@@ -95,7 +107,7 @@ services:
       <<: *tactex-env
       TACTEX_GATEWAY_HOST: 0.0.0.0
       TACTEX_GATEWAY_PORT: "8000"
-      TACTEX_GATEWAY_EXPECTED_SERVICES: rig,sensors,tactile,orchestrator,safety
+      TACTEX_GATEWAY_EXPECTED_SERVICES: rig,sensors,tactile,arm,orchestrator,safety
     ports:
       - "8000:8000"
     depends_on:

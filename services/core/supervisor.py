@@ -32,6 +32,7 @@ SERVICE_MODULES: dict[str, str] = {
     "rig": "sim_rig",
     "sensors": "services.sensors",
     "tactile": "services.tactile",
+    "arm": "services.arm",
     "orchestrator": "services.orchestrator",
     "safety": "services.safety",
     "gateway": "gateway",

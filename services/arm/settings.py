@@ -1,0 +1,56 @@
+"""Arm service settings. Env prefix `TACTEX_ARM_` (tuples and lists as JSON, e.g. `[0.1, 0.2, 0.3]`)."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+# The rig's uFactory 850 home (GelSight pad 0.35 m in front of the base, 0.30 m up, pointing down).
+UF850_HOME_RAD = (0.0, -0.0585, -0.5302, 0.0, -0.4717, 0.0)
+
+
+class ArmSettings(BaseSettings):
+    model_config = SettingsConfigDict(env_prefix="TACTEX_ARM_", extra="ignore")
+
+    arm: str = "main"
+    backend: Literal["sim", "xarm"] = "sim"
+    xarm_ip: str | None = Field(None, description="the xArm controller's address (required by the xarm backend)")
+
+    # The TactEx object area (x −0.30..0.10, y −0.65..−0.30 m) plus 0.10 m margin, widened to take in
+    # the home pose (0.35, 0, 0.30) so every transit between them stays inside the box.
+    workspace_lo: tuple[float, float, float] = (-0.40, -0.75, 0.0)
+    workspace_hi: tuple[float, float, float] = (0.45, 0.10, 0.45)
+    home_joints_rad: tuple[float, ...] = UF850_HOME_RAD
+
+    # Speeds: the xArm SDK's default TCP speed is 100 mm/s, the 850's maximum 1000 mm/s.
+    speed_mps: float = Field(0.1, gt=0, description="default speed of move_to and delta_step")
+    max_speed_mps: float = Field(1.0, gt=0, description="every requested speed is clipped to this")
+    transit_speed_mps: float = Field(0.25, gt=0, description="probe: to the hover point, down to the search, retract")
+    descent_speed_mps: float = Field(0.1, gt=0, description="probe: hover down to the search start (guarded: an "
+                                                           "object taller than expected stops it)")
+    search_speed_mps: float = Field(0.02, gt=0, description="probe: 1 mm search steps")
+    press_speed_mps: float = Field(0.01, gt=0, description="probe: 0.25 mm press steps")
+    max_delta_m: float = Field(0.02, gt=0, description="largest translation of one delta step")
+    max_delta_rad: float = Field(0.2, gt=0, description="largest rotation of one delta step")
+
+    # Probe geometry: the target is the object's 3-D centroid. The stepped search starts 20 mm above it (the top
+    # of a 40 mm-tall object); on a taller one the guarded descent before it halts at `contact_force_n`.
+    hover_height_m: float = Field(0.08, gt=0, description="least safety height above the target "
+                                                        "(TactEx: +80 mm)")
+    search_above_m: float = Field(0.02, ge=0, description="stepped search starts this far above the target")
+    search_below_m: float = Field(0.02, ge=0, description="and gives up this far below it")
+    search_step_mm: float = Field(1.0, gt=0)
+    contact_force_n: float = Field(2.0, gt=0, description="search: a wrist force above this is contact too (a flat "
+                                                          "face fills the gel evenly and moves few markers)")
+    max_press_mm: float = Field(6.0, gt=0, description="the gel's limit: never press deeper past contact")
+
+    max_force_n: float = Field(30.0, gt=0, description="any move aborts above this wrist force")
+    control_tick_s: float = Field(0.02, gt=0, description="xarm: state polling period; the e-stop "
+                                  "itself acts on arrival, well inside one tick")
+    queue_size: int = Field(4, ge=0, description="commands waiting behind the running one")
+    tactile_sensor: str = "gelsight"
+    wrench_sensor: str = "wrist"
+    connect_wait_s: float = Field(10.0, gt=0, description="how long a command waits for the backend to connect")
+    tactile_timeout_s: float = Field(3.0, gt=0, description="wall seconds to wait for a tactile frame or state")
