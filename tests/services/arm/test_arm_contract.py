@@ -22,8 +22,8 @@ SCENE = """
 name: arm_probe
 seed: 3
 objects:
-  - {kind: cube, shore00: 25, length_mm: 30, x: -0.20, y: -0.40}
-  - {kind: cube, shore00: 90, length_mm: 30, x: -0.05, y: -0.40}
+  - {kind: cube, shore00: 20, length_mm: 30, x: -0.20, y: -0.40}
+  - {kind: cube, shore00: 95, length_mm: 30, x: -0.05, y: -0.40}
 """
 
 
@@ -116,7 +116,7 @@ async def test_probe_soft_and_hard_cubes_and_no_contact(bus: Bus, node: Node) ->
     await node.call(RIG_SCENE_LOAD, SceneLoad(text=SCENE))
     await asyncio.sleep(0.5)
     truth = await node.call(RIG_TRUTH_GET, TruthQuery())  # the test's privilege: where the cubes are
-    for shore in (25, 90):
+    for shore in (20, 95):  # the ends of the Shore 00 range the platform serves
         cube = next(o for o in truth.objects if abs(o.shore00 - shore) < 1e-6)
         c = cube.pose.position
         result = await command(node, Probe(target=Vector3(x=c.x, y=c.y, z=c.z)))
