@@ -21,6 +21,17 @@ def start_orchestrator(bus: Bus, store: Path):  # noqa: ANN201
     return bus.spawn("-m", "services.orchestrator", env={"TACTEX_ORCHESTRATOR_STORE_PATH": str(store)})
 
 
+async def start_with_stuck_pipeline(bus: Bus, node: Node, store: Path):  # noqa: ANN201
+    """The orchestrator with every service its pipeline needs, the llm one never answering: jobs stay running."""
+    for name in ("segmentation", "arm", "tactile"):
+        bus.spawn("-m", "tests.helpers.bus_peer", "idle", name)
+    bus.spawn("-m", "tests.helpers.bus_peer", "slow-llm")
+    orchestrator = start_orchestrator(bus, store)
+    for name in ("orchestrator", "llm", "segmentation", "arm", "tactile"):
+        await wait_alive(node, name)
+    return orchestrator
+
+
 async def wait_state(node: Node, job_id: str, *states: str, timeout: float = 10.0) -> JobStatus:
     deadline = asyncio.get_running_loop().time() + timeout
     while True:
@@ -59,13 +70,8 @@ async def test_unknown_job_is_not_found(bus: Bus, node: Node, tmp_path: Path) ->
 
 async def test_running_job_is_cancelled_and_queued_jobs_survive_a_crash(
         bus: Bus, node: Node, tmp_path: Path) -> None:
-    for name in ("segmentation", "arm", "tactile"):
-        bus.spawn("-m", "tests.helpers.bus_peer", "idle", name)
-    bus.spawn("-m", "tests.helpers.bus_peer", "slow-llm")
     store = tmp_path / "jobs.sqlite3"
-    orchestrator = start_orchestrator(bus, store)
-    for name in ("orchestrator", "llm", "segmentation", "arm", "tactile"):
-        await wait_alive(node, name)
+    orchestrator = await start_with_stuck_pipeline(bus, node, store)
 
     first = await node.call(JOB_SUBMIT, AnalysisRequest(text="which banana is ripest?"))
     second = await node.call(JOB_SUBMIT, AnalysisRequest(text="how hard is the lime?"))
@@ -96,13 +102,8 @@ async def test_running_job_is_cancelled_and_queued_jobs_survive_a_crash(
 
 async def test_cancel_at_any_moment_ends_the_job_and_a_stop_leaves_it_interrupted(
         bus: Bus, node: Node, tmp_path: Path) -> None:
-    for name in ("segmentation", "arm", "tactile"):
-        bus.spawn("-m", "tests.helpers.bus_peer", "idle", name)
-    bus.spawn("-m", "tests.helpers.bus_peer", "slow-llm")
     store = tmp_path / "jobs.sqlite3"
-    orchestrator = start_orchestrator(bus, store)
-    for name in ("orchestrator", "llm", "segmentation", "arm", "tactile"):
-        await wait_alive(node, name)
+    orchestrator = await start_with_stuck_pipeline(bus, node, store)
 
     # Cancel right after submitting, while the runner takes the job: it must end cancelled,
     # never stay queued.
