@@ -17,6 +17,6 @@ class GatewaySettings(BaseSettings):
         default_factory=lambda: ["orchestrator"],
         description="services /health reports as missing when none of their instances is alive",
     )
-    health_timeout_s: float = Field(0.5, gt=0, description="how long /health waits for each instance's answer")
+    health_timeout_s: float = Field(1.0, gt=0, description="how long /health waits for each instance's answer")
     stream_max_hz: float = Field(30.0, gt=0, description="upper bound on a client's requested stream rate")
     jpeg_quality: int = Field(80, ge=10, le=100)

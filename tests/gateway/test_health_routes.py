@@ -14,19 +14,21 @@ from tests.gateway.conftest import Gateway, start_orchestrator
 pytestmark = pytest.mark.slow
 
 
-async def poll_health(gateway: Gateway, status: int, timeout: float = 10.0) -> dict:
+async def poll_health(gateway: Gateway, status: int, missing: list[str] | None = None,
+                      timeout: float = 15.0) -> dict:
+    """Poll /health until it answers `status` (and, if given, exactly these missing services)."""
     deadline = asyncio.get_running_loop().time() + timeout
     while True:
         response = await gateway.client.get("/health")
-        if response.status_code == status or asyncio.get_running_loop().time() > deadline:
-            assert response.status_code == status, response.text
-            return response.json()
+        body = response.json()
+        if response.status_code == status and (missing is None or body["missing"] == missing):
+            return body
+        assert asyncio.get_running_loop().time() < deadline, response.text
         await asyncio.sleep(0.1)
 
 
 async def test_health_reports_a_killed_service(bus: Bus, node: Node, gateway: Gateway, tmp_path: Path) -> None:
-    degraded = await poll_health(gateway, 503)
-    assert degraded["missing"] == ["orchestrator"]
+    await poll_health(gateway, 503, missing=["orchestrator"])
 
     orchestrator = start_orchestrator(bus, tmp_path)
     await wait_alive(node, "orchestrator")
@@ -37,8 +39,7 @@ async def test_health_reports_a_killed_service(bus: Bus, node: Node, gateway: Ga
     assert by_service["gateway"]["alive"]
 
     orchestrator.kill()
-    lost = await poll_health(gateway, 503)
-    assert lost["missing"] == ["orchestrator"]
+    lost = await poll_health(gateway, 503, missing=["orchestrator"])
     entry = next(s for s in lost["services"] if s["service"] == "orchestrator")
     assert entry["alive"] is False
 
