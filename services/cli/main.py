@@ -9,7 +9,14 @@ from typing import Annotated
 
 import typer
 
-from services.cli import bus_commands, calibrate_command, rig_commands, schema_commands, tactile_commands
+from services.cli import (
+    bus_commands,
+    calibrate_command,
+    dataset_command,
+    rig_commands,
+    schema_commands,
+    tactile_commands,
+)
 from services.cli.docs import replace_section
 from services.core.errors import ServiceError
 from services.core.runtime import run_loop
@@ -19,6 +26,7 @@ app = typer.Typer(help="TactEx platform: robot software that sees, hears and fee
 app.add_typer(schema_commands.app, name="schemas")
 app.add_typer(rig_commands.app, name="rig")
 app.add_typer(tactile_commands.app, name="tactile")
+app.add_typer(dataset_command.app, name="dataset")
 app.command()(calibrate_command.calibrate)
 
 
