@@ -27,9 +27,13 @@ class Press:
 
 
 def top_of(world: World, name: str) -> np.ndarray:
-    """The highest point of an object (ray cast straight down at its position; the arm is not seen)."""
+    """The object's surface straight above its centre of mass (ray cast down; the arm is not seen).
+
+    Above the centre of mass, not the body origin: a resting object's table contact lies under its centre
+    of mass, so a press there loads it through that contact and does not rock it. A pear-shaped avocado's
+    mesh origin sits ~8 mm off it, and presses there rolled the fruit out from under the pad."""
     body = world.model.body(name).id
-    x, y, _ = world.data.xpos[body]
+    x, y, _ = world.data.xipos[body]
     geomid = np.zeros(1, np.int32)
     groups = np.zeros(6, np.uint8)
     groups[OBJECT_GROUP] = 1

@@ -23,7 +23,7 @@ from sim_rig.tactile.shapes import Box, Cylinder, Ellipsoid, Shape, Sphere
 if TYPE_CHECKING:
     from sim_rig.scene import SceneObject
 
-GENERATOR_VERSION = "1.0.0"
+GENERATOR_VERSION = "1.1.0"  # 1.1: arm presses aim above the centre of mass (sim_rig.press.top_of)
 Split = Literal["train", "val", "test"]
 
 
