@@ -11,7 +11,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from schemas.base import Message, Pose, Stamp
+from schemas.base import Message, NDArray, Pose, Stamp
 
 
 class GenerateScene(Message):
@@ -82,6 +82,21 @@ class Truth(Message):
 
 class TruthQuery(Message):
     pass
+
+
+class TruthMasksQuery(Message):
+    """Privileged: exact per-object masks of a rig camera now (evaluation, tests, the oracle backend)."""
+
+    camera: str = "table"
+
+
+class TruthMasks(Message):
+    stamp: Stamp
+    scene: str
+    camera: str
+    instances: NDArray("int16", 2) = Field(description="H×W: 0 background, k + 1 = objects[k]")
+    objects: list[str] = Field(description="scene object names, in instance order")
+    kinds: list[str] = Field(description="their kinds, in the same order")
 
 
 class RigArmMove(Message):

@@ -33,6 +33,8 @@ from schemas.rig import (
     SceneLoad,
     SceneReset,
     Truth,
+    TruthMasks,
+    TruthMasksQuery,
     TruthQuery,
 )
 from schemas.sensors import (
@@ -181,6 +183,8 @@ RIG_ARM_STOP = Query("rig.arm.stop", "tactex/{robot}/rig/arm/{arm}/stop", RigArm
                      "hold the simulated arm where it is", timeout_s=2.0)
 RIG_TRUTH_GET = Query("rig.truth.get", "tactex/{robot}/rig/truth/get", TruthQuery, Truth,
                       "privileged truth now (evaluation and tests only)")
+RIG_TRUTH_MASKS = Query("rig.truth.masks", "tactex/{robot}/rig/truth/masks", TruthMasksQuery, TruthMasks,
+                        "privileged: exact object masks of a rig camera (evaluation, tests, oracle only)", 5.0)
 
 # Liveliness tokens live under a verbatim `@alive` chunk: `tactex/**` does not match them (DESIGN §7).
 ALIVE_TEMPLATE = "tactex/{robot}/@alive/{service}/{instance}"
