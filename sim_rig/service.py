@@ -20,11 +20,13 @@ from schemas.topics import (
     RIG_TACTILE,
     RIG_TRUTH,
     RIG_TRUTH_GET,
+    RIG_TRUTH_MASKS,
     RIG_WRENCH,
 )
 from services.core import Node
 from sim_rig.arm_service import ArmService
 from sim_rig.rig import Rig, due
+from sim_rig.segmentation import TruthMasksResponder
 from sim_rig.settings import RigSettings
 
 
@@ -39,6 +41,7 @@ async def main(node: Node, settings: RigSettings | None = None) -> None:
     node.serve(RIG_SCENE_RESET, rig.reset)
     node.serve(RIG_SCENE_LIST, rig.list)
     node.serve(RIG_TRUTH_GET, truth_now)
+    node.serve(RIG_TRUTH_MASKS, TruthMasksResponder(rig).answer)
     arm = ArmService(lambda: rig.world, settings.arm)
     node.serve(RIG_ARM_MOVE, arm.move, arm=settings.arm)
     node.serve(RIG_ARM_STOP, arm.stop, arm=settings.arm)

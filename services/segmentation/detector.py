@@ -1,0 +1,33 @@
+"""Backend instances → `Detection` messages: box, pixel centroid and TactEx 3-D centroids per instance."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from schemas.base import Vector3
+from schemas.perception import Detection
+from services.segmentation.backends import SegmentationBackend
+from services.segmentation.centroid import Pinhole, centroid, to_base
+from services.segmentation.instances import box_xyxy
+
+
+def _vector(p: np.ndarray) -> Vector3:
+    return Vector3(x=float(p[0]), y=float(p[1]), z=float(p[2]))
+
+
+def detect(backend: SegmentationBackend, rgb: np.ndarray, depth: np.ndarray, labels: list[str], camera: Pinhole,
+           base_T_camera: np.ndarray | None, edge_band_px: int = 5) -> list[Detection]:
+    """Detections of `labels`, best score first; `centroid_base` is None without extrinsics."""
+    out = []
+    for instance in backend.detect(rgb, depth, labels):
+        found = centroid(instance.mask, depth, camera, edge_band_px)
+        if found is None:  # no depth anywhere on the object: a probe cannot be aimed at it
+            vs, us = np.nonzero(instance.mask)
+            pixel, camera_point, base_point = (float(np.median(us)), float(np.median(vs))), None, None
+        else:
+            pixel, camera_point = found.pixel, _vector(found.camera)
+            base_point = None if base_T_camera is None else _vector(to_base(found.camera, base_T_camera))
+        out.append(Detection(label=instance.label, score=min(max(instance.score, 0.0), 1.0), mask=instance.mask,
+                             box_xyxy=box_xyxy(instance.mask), centroid_px=pixel, centroid_camera=camera_point,
+                             centroid_base=base_point))
+    return sorted(out, key=lambda d: -d.score)

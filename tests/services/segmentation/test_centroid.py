@@ -1,0 +1,79 @@
+"""TactEx centroid: inner mask, median of inner 3-D points, base frame — on synthetic and rendered scenes."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from services.segmentation.centroid import Pinhole, backproject, centroid, inner_mask, to_base
+from services.segmentation.evaluation import truth_centroid
+from services.sensors.depth import median_depth
+
+CAMERA = Pinhole(600.0, 600.0, 320.0, 240.0)
+
+
+def disc(radius: float, centre: tuple[int, int] = (240, 320), shape: tuple[int, int] = (480, 640)) -> np.ndarray:
+    yy, xx = np.mgrid[: shape[0], : shape[1]]
+    return (yy - centre[0]) ** 2 + (xx - centre[1]) ** 2 <= radius**2
+
+
+def test_inner_mask_drops_an_edge_band_and_keeps_tiny_masks() -> None:
+    mask = disc(40)
+    inner = inner_mask(mask, band_px=7)
+    assert inner.sum() < mask.sum() and not (inner & ~mask).any()
+    assert inner[240, 320] and not inner[240, 320 + 40]  # centre kept, outline gone
+    assert disc(35).sum() <= inner.sum() <= disc(37.5).sum()  # the outline pixel plus 3 px of a 7 px kernel
+    tiny = disc(1.5)
+    assert (inner_mask(tiny, band_px=7) == tiny).all()  # nothing would survive: all pixels are used
+
+
+def test_centroid_ignores_edge_depth_outliers_that_a_mean_would_follow() -> None:
+    mask = disc(40)
+    depth = np.full(mask.shape, 0.50, np.float32)
+    ring = mask & ~disc(37)
+    depth[ring] = 0.80  # edge pixels seeing the table behind the object, as real sensors do
+    found = centroid(mask, depth, CAMERA, band_px=9)
+    assert found is not None
+    assert found.camera == pytest.approx([0.0, 0.0, 0.50], abs=1e-6)
+    assert found.pixel == pytest.approx((320.0, 240.0))
+    vs, us = np.nonzero(mask)
+    naive = backproject(us.astype(float), vs.astype(float), depth[vs, us].astype(float), CAMERA).mean(0)
+    assert naive[2] > 0.52  # what the edge band is there to prevent
+
+
+def test_centroid_without_depth_is_none_and_base_frame_applies_the_transform() -> None:
+    assert centroid(disc(20), np.zeros((480, 640), np.float32), CAMERA) is None
+    base_T_camera = np.eye(4)
+    base_T_camera[:3, :3] = [[1, 0, 0], [0, -1, 0], [0, 0, -1]]  # looking straight down
+    base_T_camera[:3, 3] = [0.1, -0.4, 0.6]
+    assert to_base(np.array([0.01, 0.02, 0.5]), base_T_camera) == pytest.approx([0.11, -0.42, 0.1])
+
+
+@pytest.mark.slow
+def test_rendered_scene_centroids_match_rig_truth_within_3_mm() -> None:
+    from sim_rig.scene import generate
+    from sim_rig.segmentation import TruthMasks
+    from sim_rig.world import World
+
+    world = World(generate(41, 4))
+    masks = TruthMasks(world)
+    try:
+        world.settle(0.2)
+        depth = median_depth([world.render_rgbd(noise=True)[1] for _ in range(10)])
+        clean = world.render_rgbd(noise=False)[1]
+        instance_map = masks.instance_map()
+        base_T_camera, camera = world.camera_truth(), Pinhole(*world.intrinsics())
+        tops = {t.name: t.position for t in world.truth()}
+    finally:
+        masks.close()
+        world.close()
+    for k, obj in enumerate(world.scene.objects):
+        mask = instance_map == k + 1
+        found = centroid(mask, depth, camera)
+        truth = truth_centroid(mask, clean, camera, base_T_camera)
+        assert found is not None and truth is not None
+        estimate = to_base(found.camera, base_T_camera)
+        assert np.linalg.norm(estimate - truth) < 0.003, obj.name
+        # the visible surface lies on the object: within its footprint, above the table
+        assert np.hypot(*(estimate[:2] - np.array(tops[obj.name][:2]))) < max(obj.length_mm, obj.width_mm) / 2000
+        assert 0.0 < estimate[2] < 0.12

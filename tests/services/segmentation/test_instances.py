@@ -1,0 +1,34 @@
+"""Per-pixel classes → instances: connected components, majority label, specks dropped."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from services.segmentation.instances import box_xyxy, instances
+
+NAMES = ["background", "apple", "lime"]
+
+
+def test_two_blobs_of_one_class_are_two_instances_and_specks_are_dropped() -> None:
+    classes = np.zeros((60, 80), np.uint8)
+    classes[5:20, 5:20] = 1
+    classes[30:50, 40:70] = 1
+    classes[55:57, 2:4] = 2  # a 4-pixel speck
+    found = instances(classes, None, NAMES, min_area_px=10)
+    assert sorted(i.label for i in found) == ["apple", "apple"]
+    assert sorted(int(i.mask.sum()) for i in found) == [225, 600]
+    big = max(found, key=lambda i: i.mask.sum())
+    assert box_xyxy(big.mask) == (40.0, 30.0, 70.0, 50.0)
+
+
+def test_a_blob_with_some_wrong_pixels_is_one_instance_with_the_majority_label_and_its_score() -> None:
+    classes = np.zeros((40, 40), np.uint8)
+    classes[10:30, 10:30] = 2
+    classes[10:14, 10:30] = 1  # 20 % of the lime's pixels say apple
+    probs = np.zeros((3, 40, 40), np.float32)
+    probs[2][classes == 2], probs[1][classes == 1] = 0.9, 0.6
+    found = instances(classes, probs, NAMES, min_area_px=10)
+    assert len(found) == 1 and found[0].label == "lime"
+    assert found[0].score == pytest.approx(0.9 * 0.8)
+    assert found[0].mask.sum() == 400
