@@ -39,6 +39,11 @@ def _spectrogram(audio: np.ndarray, sample_rate: int) -> np.ndarray:
     return cv2.resize(image, (max(image.shape[1] * 4, 512), 384), interpolation=cv2.INTER_NEAREST)
 
 
+def spectrogram_image(audio: np.ndarray, sample_rate: int) -> np.ndarray:
+    """A log-mel spectrogram as a BGR image (low frequencies at the bottom), e.g. for episode playback."""
+    return _spectrogram(audio, sample_rate)
+
+
 def write_views(scene: Scene, out: Path, target: str | None = None) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     world = World(scene)

@@ -19,9 +19,18 @@ def view(out: Annotated[Path, typer.Option(help="folder for the PNGs")] = Path("
          seed: Annotated[int, typer.Option(help="generate a scene from this seed (when no --scene)")] = 0,
          objects: Annotated[int, typer.Option(help="objects in a generated scene")] = 4,
          target: Annotated[str | None, typer.Option(help="object to press and tap (default: the first)")] = None,
+         episode: Annotated[Path | None, typer.Option(help="a MULSA dataset folder: play back an episode")] = None,
+         index: Annotated[int, typer.Option(help="with --episode: the episode number")] = 0,
          ) -> None:
-    """Write camera.png, depth.png, a tactile press strip and a tap's spectrogram for one scene."""
+    """Write camera.png, depth.png, a tactile press strip and a tap's spectrogram for one scene; with
+    --episode, strips of a recorded MULSA episode's streams and its spectrograms instead."""
     os.environ.setdefault("MUJOCO_GL", "egl")
+    if episode is not None:
+        from services.mulsa.datasets.playback import write_episode_views
+
+        for path in write_episode_views(episode, index, out):
+            print(path)
+        return
     from sim_rig.rig import scene_from_setting  # imports mujoco: after MUJOCO_GL is set
     from sim_rig.scene import generate
     from sim_rig.view import write_views

@@ -1,0 +1,188 @@
+"""`tactex dataset generate mulsa-packing|mulsa-pouring`: plan, skip episodes already on disk, record the
+rest (in W spawned workers), then write meta/episodes.jsonl, meta/info.json and the dataset card.
+Results do not depend on W: each episode is seeded from the dataset seed and its index."""
+
+from __future__ import annotations
+
+import json
+import multiprocessing as mp
+import platform
+import time
+from collections import Counter
+from dataclasses import dataclass
+from pathlib import Path
+
+from services.mulsa.datasets.episodes import VAL_EVERY, EpisodePlan, plan
+from services.mulsa.datasets.storage import (
+    FORMAT_VERSION,
+    STREAMS,
+    is_written,
+    read_meta,
+    write_atomic,
+    write_episode,
+)
+from services.tactile.datasets.runner import Progress
+
+
+@dataclass(frozen=True)
+class DatasetSpec:
+    name: str
+    task: str  # key of sim_rig.tasks.TASKS
+    description: str
+    default_episodes: int
+    notes: str = ""  # how the simulation departs from the real rig
+
+
+DATASETS: dict[str, DatasetSpec] = {
+    "mulsa-packing": DatasetSpec("mulsa-packing", "packing", "MULSA dense packing: scripted-expert episodes on the"
+                                 " four bases (hard slanted, soft slanted, back flat, left flat), cycled", 100,
+                                 "peg 40×60 mm PLA; pocket 48×48×35 mm, every bump leaves 2 mm; sponge is a compliant"
+                                 " MuJoCo contact with the sponge acoustic material (sim_rig/tasks/packing/bases.py)"),
+    "mulsa-pouring": DatasetSpec("mulsa-pouring", "pouring", "MULSA pouring: scripted-expert pours of 40 g from a"
+                                 " held 150 ml cup starting at 60 g or 100 g into a 250 ml cup on the scale", 40,
+                                 "beads are a granular discharge model, not MuJoCo bodies; 2 mm / 10 mg beads instead"
+                                 " of 1 mm porcelain (8x fewer clicks), grams and bulk density kept; bead masses are"
+                                 " set on the cup bodies so scale, pad shear and torques are physical"
+                                 " (sim_rig/tasks/pouring/flow.py)"),
+}
+
+
+@dataclass(frozen=True)
+class GenerateResult:
+    out: Path
+    planned: int
+    written: int
+    skipped: int
+    seconds: float
+    episode_seconds: float  # mean wall time per episode recorded in this run
+
+
+def get(name: str) -> DatasetSpec:
+    try:
+        return DATASETS[name]
+    except KeyError:
+        raise KeyError(f"unknown MULSA dataset {name!r}; known: {sorted(DATASETS)}") from None
+
+
+def _record_one(job: tuple[dict, str]) -> float:
+    """Record and write one episode (in a worker: only plain values cross processes)."""
+    from services.mulsa.datasets.record import record_episode
+
+    plan_dict, out = job
+    t0 = time.perf_counter()
+    write_episode(Path(out), record_episode(EpisodePlan(**plan_dict)))
+    return time.perf_counter() - t0
+
+
+def generate(name: str, out: Path | str, episodes: int | None = None, workers: int = 1, seed: int = 0,
+             command: str = "", progress: bool = True) -> GenerateResult:
+    from sim_rig.tasks import TASKS
+
+    spec = get(name)
+    task = TASKS[spec.task]
+    out = Path(out)
+    (out / "data").mkdir(parents=True, exist_ok=True)
+    for stale in (out / "data").glob(".*.tmp.npz"):  # left by an interrupted run
+        stale.unlink()
+    count = spec.default_episodes if episodes is None else episodes
+    if count < 1:
+        raise ValueError("episodes must be at least 1")
+    plans = plan(spec.task, task.variants, count, seed)
+    todo = [(p.as_dict(), str(out)) for p in plans if not is_written(out, p.stem)]
+    t0 = time.perf_counter()
+    bar = Progress(len(todo), name) if progress and todo else None
+    durations: list[float] = []
+    # spawn: MuJoCo and EGL state must not be forked
+    pool = mp.get_context("spawn").Pool(min(workers, len(todo))) if workers > 1 and len(todo) > 1 else None
+    try:
+        for seconds in pool.imap_unordered(_record_one, todo, chunksize=1) if pool else map(_record_one, todo):
+            durations.append(seconds)
+            if bar:
+                bar.update()
+    finally:
+        if pool:
+            pool.close()
+            pool.join()
+    metas = [read_meta(out, p.stem) for p in plans]
+    write_atomic(out / "meta" / "episodes.jsonl", "".join(json.dumps(m) + "\n" for m in metas))
+    sensors = task.default_config().sensors
+    info = _info(spec, sensors, task.num_actions)
+    write_atomic(out / "meta" / "info.json", json.dumps(info, indent=1) + "\n")
+    mean_s = sum(durations) / len(durations) if durations else 0.0
+    card = _card(spec, metas, seed, count, command, workers, mean_s, info, len(durations))
+    previous = out / "card.json"
+    if not durations and previous.is_file():  # nothing recorded now: keep the timing of the run that did
+        card["timing"] = json.loads(previous.read_text()).get("timing", card["timing"])
+    write_atomic(previous, json.dumps(card, indent=1) + "\n")
+    write_atomic(out / "README.md", _card_markdown(card))
+    return GenerateResult(out, count, len(durations), count - len(durations), time.perf_counter() - t0, mean_s)
+
+
+def _info(spec: DatasetSpec, sensors, num_actions: int) -> dict:
+    h, w = sensors.image_hw
+    th, tw = sensors.tactile_hw
+    hz = sensors.control_hz
+    return {
+        "format": FORMAT_VERSION,
+        "task": spec.task,
+        "fps": hz,
+        "num_actions": num_actions,
+        "audio": {"sample_rate": 44100, "channels": ["gripper", "base_or_cup"], "samples_per_step": round(44100 / hz)},
+        "streams": {s: {"shape": [th, tw, 3] if s == "tactile" else [h, w, 3], "dtype": "uint8",
+                        "path": f"images/{s}/episode_XXXXXX/frame_XXXXXX.png"} for s in STREAMS},
+        "table": {
+            "action": "int16 label (services.mulsa.actions)",
+            "pose": "float32 (T, 6): TCP x, y, z (m), roll, pitch, yaw (rad), robot base frame",
+            "torques": "float32 (T, 7): joint torques (N·m) incl. gravity compensation",
+            "scale_g": "float32 (T,): scale reading, tared at the episode start (g)",
+            "shear_mm": "float32 (T, 2): left-pad gel shear from the tangential load (mm)",
+            "time_s": "float32 (T,)",
+            "success": "bool (T,): true on the last step of a successful episode",
+            "truth_*": "privileged per-step state (never an input to a policy)",
+        },
+        "splits": f"every {VAL_EVERY}th episode of each variant is 'val', the rest 'train'",
+    }
+
+
+def _card(spec: DatasetSpec, metas: list[dict], seed: int, count: int, command: str, workers: int,
+          mean_s: float, info: dict, timed: int) -> dict:
+    import cv2
+    import mujoco
+    import numpy as np
+
+    by_variant: dict[str, list[dict]] = {}
+    for m in metas:
+        by_variant.setdefault(m["variant"], []).append(m)
+    return {
+        "name": spec.name,
+        "description": spec.description,
+        "simulation_notes": spec.notes,
+        "created_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        "command": command,
+        "versions": {"python": platform.python_version(), "numpy": np.__version__, "mujoco": mujoco.__version__,
+                     "opencv": cv2.__version__},
+        "seeds": {"dataset": seed, "per_episode": "SeedSequence([dataset seed, crc32(task), index]) → 31 bits"},
+        "counts": {"episodes": count, "steps": sum(m["length"] for m in metas),
+                   "by_split": dict(sorted(Counter(m["split"] for m in metas).items())),
+                   "by_variant": {k: len(v) for k, v in sorted(by_variant.items())}},
+        "expert": {k: {"success_rate": round(sum(m["success"] for m in v) / len(v), 3),
+                       "mean_length": round(sum(m["length"] for m in v) / len(v), 1),
+                       **({"mean_pour_error_g": round(sum(abs(m["pour_error_g"]) for m in v) / len(v), 3)}
+                          if "pour_error_g" in v[0] else {})}
+                   for k, v in sorted(by_variant.items())},
+        "format": info,
+        "timing": {"workers": workers, "episodes_timed": timed, "mean_episode_s": round(mean_s, 2),
+                   "note": "wall time per episode in the last run, per worker, on the machine that ran it"},
+    }
+
+
+def _card_markdown(card: dict) -> str:
+    lines = [f"# {card['name']}", "", card["description"], "", f"Simulation: {card['simulation_notes']}", "",
+             f"Command: `{card['command']}`", "",
+             "| variant | episodes | expert success | mean length |", "| --- | --- | --- | --- |"]
+    for variant, stats in card["expert"].items():
+        lines.append(f"| {variant} | {card['counts']['by_variant'][variant]} | {stats['success_rate']} |"
+                     f" {stats['mean_length']} |")
+    lines += ["", "Layout: see `meta/info.json` (npz + PNG; read with"
+              " `services.mulsa.datasets.iter_samples`).", ""]
+    return "\n".join(lines)
