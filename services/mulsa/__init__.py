@@ -1,0 +1,1 @@
+"""MULSA ("See, Hear, and Feel"): multisensory self-attention policies for packing and pouring."""
