@@ -1,0 +1,82 @@
+"""One model's full evaluation (the stages whose data exist), merged into docs/results/hardness.*."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from services.core import reports
+from services.tactile.hardness import evaluation, report
+from services.tactile.hardness.checkpoint import read_card
+from services.tactile.hardness.plots import scatter
+
+
+def _has_data(root: Path) -> bool:
+    """A finished dataset (card.json) or one still being generated (press files already written)."""
+    return (Path(root) / "card.json").is_file() or any((Path(root) / "presses").glob("*.npz"))
+
+
+def evaluate_model(model: Path, pretrained: Path, data: dict[str, Path], loo_epochs: int | None = None,
+                   fired_only: bool = False, plots: bool = True) -> dict:
+    """Run the requested stages ("pretrain", "loo", "unseen", "fruit" → dataset folder); skipped stages
+    (no data, no pretrained checkpoint) are listed in the entry's `skipped`."""
+    card = read_card(model)
+    models = report.load_models()
+    entry = models.get(card["model_id"], {})
+    entry.update({"arch": card["arch"], "scale": report.scale_label(card), "config": card["config"],
+                  "command": reports_command()})
+    stages, skipped = entry.setdefault("stages", {}), []
+    if (Path(pretrained) / "card.json").is_file():
+        entry["training_data"] = {"pretrain": read_card(pretrained)["data"], "finetune": card["data"]}
+    results: dict[str, evaluation.StageResult] = {}
+    have_pretrained = (Path(pretrained) / "card.json").is_file()
+    for stage, root in data.items():
+        if not _has_data(root) or (stage != "fruit" and not have_pretrained):
+            missing = f"no dataset at {root}" if not _has_data(root) else f"no pretrained checkpoint at {pretrained}"
+            skipped.append(f"{stage}: {missing}")
+            continue
+        if stage == "pretrain":
+            results["pretrain"] = evaluation.on_split(pretrained, root, "test")
+        elif stage == "loo":
+            results["finetune_loo"] = evaluation.loo(pretrained, root, loo_epochs)
+        elif stage == "unseen":
+            results["unseen_shapes"] = evaluation.on_split(pretrained, root, None)
+            stages["unseen_shapes_finetuned"] = evaluation.on_split(model, root, None).figures
+        elif stage == "fruit":
+            entry["fruit"] = evaluation.fruit(model, root, fired_only)
+    for key, result in results.items():
+        stages[key] = result.figures
+        if plots and len(result.true) >= 2:
+            path = reports.RESULTS_DIR / f"hardness_{card['model_id']}_{key}.png"
+            scatter(result.pred, result.true, f"{card['model_id']}: {key} (RMSE {result.figures['rmse']:.2f})", path)
+            stages[key]["plot"] = path.name
+    entry["skipped"] = skipped
+    models[card["model_id"]] = entry
+    report.write(models, notes=NOTES)
+    record_in_card(model, entry)
+    return entry
+
+
+def record_in_card(model: Path, entry: dict) -> None:
+    """The model card carries its latest evaluation too (weights untouched)."""
+    path = Path(model) / "card.json"
+    card = json.loads(path.read_text())
+    fruit = {kind: [{k: c[k] for k in ("harder", "softer", "u", "p")} for c in result["comparisons"]]
+             for kind, result in entry.get("fruit", {}).get("kinds", {}).items()}
+    card["evaluation"] = {"stages": entry.get("stages", {}), "fruit": fruit, "results": "docs/results/hardness.md"}
+    path.write_text(json.dumps(card, indent=1) + "\n")
+
+
+def reports_command() -> str:
+    from services.tactile.hardness.checkpoint import command_line
+
+    return command_line()
+
+
+NOTES = """Stages: *pretrain test* = the pretrained checkpoint on the hardness-pretrain test split; *fine-tuned
+(LOO)* = the pretrained checkpoint fine-tuned on 6 of the 7 fine-tuning objects and tested on the held-out
+one, pooled over the 7 folds; *unseen shapes* = the pretrained checkpoint on hardness-unseen-shapes (same
+sensor setup A as pretraining). Fruit: one-sided Mann–Whitney U (= Wilcoxon rank-sum) that the less ripe
+stage predicts harder, U of the harder stage, p Holm-adjusted within banana and avocado. Scale "CPU default"
+is the shipped model; "reduced scale, CPU" marks paper architectures run smaller than the paper
+(input size, epochs, data)."""

@@ -1,0 +1,54 @@
+"""Tiny end-to-end run through the CLI: pretrain (twice: deterministic), fine-tune, evaluate everything."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+from typer.testing import CliRunner
+
+from services.cli.main import app
+from services.tactile.hardness.checkpoint import read_card
+
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(900)]
+
+
+def _run(args: list[str]) -> dict:
+    result = CliRunner().invoke(app, args, catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    return json.loads(result.output.strip().splitlines()[-1])
+
+
+def test_train_then_eval_on_tiny_datasets(tiny_datasets: dict[str, Path], tmp_path: Path,
+                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)  # var/cache and docs/results land in tmp_path
+    pre, fine = tiny_datasets["hardness-pretrain"], tiny_datasets["hardness-finetune"]
+    common = ["--epochs", "2", "--input-size", "48", "--batch-size", "4", "--seed", "3"]
+    _run(["train", "hardness", "--stage", "pretrain", "--data", str(pre), "--out", "a", *common])
+    _run(["train", "hardness", "--stage", "pretrain", "--data", str(pre), "--out", "b", *common])
+    a, b = torch.load("a/weights.pt", weights_only=True), torch.load("b/weights.pt", weights_only=True)
+    assert all(torch.equal(a[k], b[k]) for k in a)  # seeded and deterministic on CPU
+    assert len(list(Path("var/cache/hardness").glob("hardness-pretrain-*.npy"))) == 1  # encoded once
+
+    out = _run(["train", "hardness", "--stage", "finetune", "--data", str(fine), "--init", "a", "--out", "final",
+                "--epochs", "1", "--batch-size", "4"])
+    card = read_card("final")
+    assert out["out"] == "final" and card["config"]["input_size"] == 48 and card["init"]["path"] == "a"
+    assert card["data"]["name"] == "hardness-finetune" and card["stage"] == "finetune" and card["command"]
+    assert len(card["history"]) == 1 and {"train_loss", "val_loss", "lr_body", "lr_head"} <= set(card["history"][0])
+
+    _run(["eval", "hardness", "--model", "final", "--pretrained", "a", "--pretrain-data", str(pre),
+          "--finetune-data", str(fine), "--unseen-data", str(tiny_datasets["hardness-unseen-shapes"]),
+          "--fruit-data", "no-such-folder", "--loo-epochs", "1"])
+    results = json.loads(Path("docs/results/hardness.json").read_text())
+    entry = results["models"]["final"]
+    assert entry["scale"] == "CPU default" and entry["skipped"] == ["fruit: no dataset at no-such-folder"]
+    loo = entry["stages"]["finetune_loo"]
+    assert len(loo["per_object"]) == 7 and loo["n"] == 7 and np.isfinite(loo["rmse"])
+    assert entry["stages"]["unseen_shapes"]["n"] == 3 and "rmse" in entry["stages"]["pretrain"]
+    assert Path("docs/results", loo["plot"]).stat().st_size > 1000
+    table = Path("docs/results/hardness.md").read_text()
+    assert "| final | CPU default |" in table and "Leave-one-object-out: final" in table
