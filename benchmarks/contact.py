@@ -12,8 +12,6 @@ from __future__ import annotations
 
 import json
 import math
-import statistics
-import time
 from pathlib import Path
 
 import cv2
@@ -21,6 +19,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 from skimage.metrics import structural_similarity
 
+from benchmarks.timing import timed_ms
 from services.core import reports as results
 from services.tactile.contact import measure
 from services.tactile.metrics import detect_markers
@@ -69,16 +68,6 @@ def original_displacement(ref: list[tuple[int, int]], cur: list[tuple[int, int]]
 def original_pair(ref: np.ndarray, frame: np.ndarray, ref_gray: np.ndarray, gray: np.ndarray) -> tuple[float, float]:
     ssim = structural_similarity(ref, frame, win_size=3, data_range=255)  # the whole H×W×3 volume
     return ssim, original_displacement(original_markers(ref_gray), original_markers(gray))
-
-
-def timed_ms(fn, repeats: int) -> float:  # noqa: ANN001
-    fn()  # warm-up
-    times = []
-    for _ in range(repeats):
-        started = time.perf_counter()
-        fn()
-        times.append((time.perf_counter() - started) * 1000)
-    return statistics.median(times)
 
 
 def main() -> int:

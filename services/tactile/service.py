@@ -1,19 +1,24 @@
-"""The tactile service: contact state for every GelSight frame, against a reference taken on request."""
+"""The tactile service: contact state for every GelSight frame, against a reference taken on request,
+and hardness (Shore 00) of press sequences with the loaded model."""
 
 from __future__ import annotations
 
 import asyncio
 
+from schemas.hardness import HardnessRequest, HardnessResult
 from schemas.perception import ContactState, ReferenceSet, SetReference
-from schemas.topics import CONTACT_STATE, TACTILE_FRAME, TACTILE_REFERENCE
+from schemas.topics import CONTACT_STATE, HARDNESS, TACTILE_FRAME, TACTILE_REFERENCE
 from services.core import BadRequest, Node, RequestTimeout
 from services.tactile.contact import ContactDetector
+from services.tactile.inference import HardnessEstimator
 from services.tactile.settings import TactileSettings
 
 
 async def main(node: Node, settings: TactileSettings | None = None) -> None:
     settings = settings or TactileSettings()
     detector = ContactDetector()
+    # Loaded once, before main's first await: the service counts as alive only once it can answer.
+    estimator = HardnessEstimator.load(settings.model_dir, settings.mc_samples)
     waiting: list[asyncio.Future] = []  # reference requests waiting for the next frame
     state = node.publisher(CONTACT_STATE, sensor=settings.sensor)
 
@@ -27,8 +32,13 @@ async def main(node: Node, settings: TactileSettings | None = None) -> None:
         except TimeoutError as exc:
             raise RequestTimeout(f"no frame from {settings.sensor} within {settings.reference_timeout_s:g} s") from exc
 
+    async def hardness(request: HardnessRequest) -> HardnessResult:
+        return await asyncio.to_thread(estimator.estimate, request)
+
     node.serve(TACTILE_REFERENCE, take_reference, sensor=settings.sensor)
-    node.set_health_check(lambda: ("ok", {"reference": detector.reference is not None}))
+    node.serve(HARDNESS, hardness)
+    node.set_health_check(lambda: ("ok", {"reference": detector.reference is not None,
+                                          "model_id": estimator.model_id}))
     async for frame in node.subscribe(TACTILE_FRAME, sensor=settings.sensor):
         if waiting:  # a requested reference is this frame, not one judged against the old reference
             markers = detector.set_reference(frame.image)

@@ -26,7 +26,7 @@ def rgb(name: str) -> np.ndarray:
 @pytest.fixture
 async def tactile(bus: Bus, node: Node) -> None:
     bus.spawn("-m", "services.tactile", env={"TACTEX_TACTILE_REFERENCE_TIMEOUT_S": "1.0"})
-    await wait_alive(node, "tactile")
+    await wait_alive(node, "tactile", timeout=90)  # the hardness model loads before it counts as alive
 
 
 @needs_data
