@@ -74,6 +74,30 @@ services:
       timeout: 5s
       retries: 10
 
+  llm:
+    <<: *tactex-service
+    command: ["python", "-m", "services.llm"]
+    environment:
+      <<: *tactex-env
+      TACTEX_LLM_BACKEND: rules  # openai with TACTEX_LLM_ENDPOINT (and _MODEL, _API_KEY) for an LLM
+    healthcheck:
+      test: ["CMD", "tactex", "health-check", "llm"]
+      interval: 5s
+      timeout: 5s
+      retries: 10
+
+  segmentation:
+    <<: *tactex-service
+    command: ["python", "-m", "services.segmentation"]
+    environment:
+      <<: *tactex-env
+      TACTEX_SEGMENTATION_BACKEND: dense  # the shipped rig-trained model; see services/segmentation/README.md
+    healthcheck:
+      test: ["CMD", "tactex", "health-check", "segmentation"]
+      interval: 5s
+      timeout: 5s
+      retries: 10
+
   orchestrator:
     <<: *tactex-service
     command: ["python", "-m", "services.orchestrator"]
@@ -107,7 +131,7 @@ services:
       <<: *tactex-env
       TACTEX_GATEWAY_HOST: 0.0.0.0
       TACTEX_GATEWAY_PORT: "8000"
-      TACTEX_GATEWAY_EXPECTED_SERVICES: rig,sensors,tactile,arm,orchestrator,safety
+      TACTEX_GATEWAY_EXPECTED_SERVICES: rig,sensors,tactile,arm,llm,segmentation,orchestrator,safety
     ports:
       - "8000:8000"
     depends_on:

@@ -28,18 +28,20 @@ class ArmSettings(BaseSettings):
     speed_mps: float = Field(0.1, gt=0, description="default speed of move_to and delta_step")
     max_speed_mps: float = Field(1.0, gt=0, description="every requested speed is clipped to this")
     transit_speed_mps: float = Field(0.25, gt=0, description="probe: to the hover point, down to the search, retract")
-    descent_speed_mps: float = Field(0.1, gt=0, description="probe: hover down to the search start (guarded: an "
+    descent_speed_mps: float = Field(0.05, gt=0, description="probe: hover down to the search start (guarded: an "
                                                            "object taller than expected stops it)")
     search_speed_mps: float = Field(0.02, gt=0, description="probe: 1 mm search steps")
     press_speed_mps: float = Field(0.01, gt=0, description="probe: 0.25 mm press steps")
     max_delta_m: float = Field(0.02, gt=0, description="largest translation of one delta step")
     max_delta_rad: float = Field(0.2, gt=0, description="largest rotation of one delta step")
 
-    # Probe geometry: the target is the object's 3-D centroid. The stepped search starts 20 mm above it (the top
-    # of a 40 mm-tall object); on a taller one the guarded descent before it halts at `contact_force_n`.
+    # Probe geometry: the target is the object's 3-D centroid, the median of its *visible* surface, which lies
+    # below the top. The stepped search starts 30 mm above it; on a taller object the guarded descent before it
+    # halts at `contact_force_n` — slowly enough (0.05 m/s) that a hard object's force spike stays under the
+    # safety watchdog's 30 N (at 0.1 m/s an unripe banana read 39 N and e-stopped the arm).
     hover_height_m: float = Field(0.08, gt=0, description="least safety height above the target "
                                                         "(TactEx: +80 mm)")
-    search_above_m: float = Field(0.02, ge=0, description="stepped search starts this far above the target")
+    search_above_m: float = Field(0.03, ge=0, description="stepped search starts this far above the target")
     search_below_m: float = Field(0.02, ge=0, description="and gives up this far below it")
     search_step_mm: float = Field(1.0, gt=0)
     contact_force_n: float = Field(2.0, gt=0, description="search: a wrist force above this is contact too (a flat "

@@ -16,8 +16,9 @@ def calibrate(
     seed: Annotated[int, typer.Option(help="seed of the pose sampler")] = 0,
     backend: Annotated[str, typer.Option(help="world: the rig in this process; bus: the arm and sensors "
                                               "services over Zenoh")] = "world",
-    out: Annotated[Path, typer.Option(help="where to store base_T_camera (schemas.base.Transform JSON)")] = Path(
-        "var/calibration/table.json"),
+    out: Annotated[Path | None, typer.Option(help="where to store base_T_camera (schemas.base.Transform JSON); "
+                                            "default: the sensors service's store, so it picks it up at "
+                                            "start (TACTEX_SENSORS_CALIBRATION_DIR)")] = None,
     resolution: Annotated[str, typer.Option(help="world backend: camera resolution")] = "1280x720",
     arm: Annotated[str, typer.Option(help="bus backend: arm instance")] = "main",
     camera: Annotated[str, typer.Option(help="camera instance")] = "table",
@@ -34,6 +35,11 @@ def calibrate(
     os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
     from services.core.runtime import run_loop
 
+    if out is None:
+        from services.sensors.calibration import ExtrinsicsStore
+        from services.sensors.settings import SensorsSettings
+
+        out = ExtrinsicsStore(SensorsSettings().calibration_dir).path(camera)
     raise typer.Exit(run_loop(_calibrate(poses, seed, backend, out, resolution, arm, camera,  # type: ignore[arg-type]
                                          results)))
 

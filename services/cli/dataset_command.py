@@ -1,38 +1,64 @@
-"""`tactex dataset ...`: generate the hardness datasets on the simulated rig and show their cards."""
+"""`tactex dataset ...`: generate the hardness and MULSA datasets on the simulated rig and show their cards."""
 
 from __future__ import annotations
 
 import json
+import os
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
-app = typer.Typer(help="Hardness datasets generated on the simulated rig.", no_args_is_help=True)
+app = typer.Typer(help="Hardness and MULSA datasets generated on the simulated rig.", no_args_is_help=True)
 
 
 @app.command()
 def generate(
-    name: Annotated[str, typer.Argument(help="hardness-pretrain, hardness-finetune, fruit-ripeness or"
-                                        " hardness-unseen-shapes")],
+    name: Annotated[str, typer.Argument(help="hardness-pretrain, hardness-finetune, fruit-ripeness,"
+                                        " hardness-unseen-shapes, mulsa-packing or mulsa-pouring")],
     out: Annotated[Path, typer.Option("--out", help="dataset folder (created; existing presses are kept)")],
     n: Annotated[int | None, typer.Option("--n", min=1, help="presses to plan (default: the full dataset)")] = None,
     workers: Annotated[int, typer.Option("--workers", min=1, help="worker processes")] = 1,
     seed: Annotated[int, typer.Option("--seed", help="dataset seed")] = 0,
+    episodes: Annotated[int | None, typer.Option("--episodes", min=1, help="MULSA datasets: episodes to record"
+                                                 " (default: the full dataset)")] = None,
 ) -> None:
-    """Generate dataset NAME into --out; resumable: presses already on disk are skipped."""
+    """Generate dataset NAME into --out; resumable: presses or episodes already on disk are skipped."""
+    os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco (the MULSA tasks render)
+    runners = _runners()
+    if name not in runners:
+        raise typer.BadParameter(f"unknown dataset {name!r}; known: {', '.join(sorted(runners))}")
+    command = " ".join(["tactex", *sys.argv[1:]]) if Path(sys.argv[0]).name == "tactex" else \
+        f"tactex dataset generate {name} --out {out} --n {n} --episodes {episodes} --workers {workers} --seed {seed}"
+    print(json.dumps(runners[name](name, out, n if episodes is None else episodes, workers, seed, command)))
+
+
+def _hardness(name: str, out: Path, n: int | None, workers: int, seed: int, command: str) -> dict:
     from services.tactile.datasets import generate as run
+
+    result = run(name, out, n=n, workers=workers, seed=seed, command=command)
+    return {"out": str(result.out), "planned": result.planned, "written": result.written,
+            "skipped": result.skipped, "seconds": round(result.seconds, 2),
+            "mean_press_s": round(result.press_seconds, 3)}
+
+
+def _mulsa(name: str, out: Path, episodes: int | None, workers: int, seed: int, command: str) -> dict:
+    from services.mulsa.datasets import generate as run
+
+    result = run(name, out, episodes=episodes, workers=workers, seed=seed, command=command)
+    return {"out": str(result.out), "planned": result.planned, "written": result.written,
+            "skipped": result.skipped, "seconds": round(result.seconds, 2),
+            "mean_episode_s": round(result.episode_seconds, 2)}
+
+
+def _runners() -> dict[str, Callable[..., dict]]:
+    """Dataset name → generator: the hardness generators and the MULSA demonstration datasets."""
+    from services.mulsa.datasets.generate import DATASETS
     from services.tactile.datasets.generators import GENERATORS
 
-    if name not in GENERATORS:
-        raise typer.BadParameter(f"unknown dataset {name!r}; known: {', '.join(sorted(GENERATORS))}")
-    command = " ".join(["tactex", *sys.argv[1:]]) if Path(sys.argv[0]).name == "tactex" else \
-        f"tactex dataset generate {name} --out {out} --n {n} --workers {workers} --seed {seed}"
-    result = run(name, out, n=n, workers=workers, seed=seed, command=command)
-    print(json.dumps({"out": str(result.out), "planned": result.planned, "written": result.written,
-                      "skipped": result.skipped, "seconds": round(result.seconds, 2),
-                      "mean_press_s": round(result.press_seconds, 3)}))
+    return {**{name: _hardness for name in GENERATORS}, **{name: _mulsa for name in DATASETS}}
 
 
 @app.command()

@@ -10,11 +10,16 @@ from typing import Annotated
 import typer
 
 from services.cli import (
+    analyze_command,
     bus_commands,
     calibrate_command,
     dataset_command,
+    hardness_commands,
+    llm_commands,
+    mulsa_commands,
     rig_commands,
     schema_commands,
+    segmentation_commands,
     tactile_commands,
 )
 from services.cli.docs import replace_section
@@ -27,7 +32,13 @@ app.add_typer(schema_commands.app, name="schemas")
 app.add_typer(rig_commands.app, name="rig")
 app.add_typer(tactile_commands.app, name="tactile")
 app.add_typer(dataset_command.app, name="dataset")
+app.add_typer(hardness_commands.train_app, name="train")
+app.add_typer(hardness_commands.eval_app, name="eval")
+hardness_commands.train_app.command("segmentation")(segmentation_commands.train)
+hardness_commands.eval_app.command("segmentation")(segmentation_commands.evaluate)
+hardness_commands.train_app.command("mulsa")(mulsa_commands.train)
 app.command()(calibrate_command.calibrate)
+app.command("parse")(llm_commands.parse)
 
 
 @app.command()
@@ -84,10 +95,18 @@ def topics(write: Annotated[Path | None, typer.Option(help="rewrite the tables b
 
 
 @app.command()
-def analyze(text: str, timeout: Annotated[float, typer.Option(help="seconds to wait for the answer")] = 600.0) -> None:
-    """Ask a question ("which banana is ripest?"), follow the job and print the answer."""
-    code = run_loop(bus_commands.analyze(text, timeout))
-    sys.exit(code)
+def analyze(
+    text: str,
+    scene: Annotated[Path | None, typer.Option(help="load this scene file (YAML/JSON) on the rig first")] = None,
+    seed: Annotated[int | None, typer.Option(help="load a generated scene with this seed on the rig first")] = None,
+    objects: Annotated[int, typer.Option(help="objects in the generated scene (--seed)")] = 3,
+    timeout: Annotated[float, typer.Option(help="seconds to wait for the answer")] = 600.0,
+) -> None:
+    """Ask a question ("which banana is ripest?"), show the job's progress, print the answer and a table."""
+    if scene is not None and seed is not None:
+        raise typer.BadParameter("give --scene or --seed, not both")
+    request = analyze_command.scene_request(scene, seed, objects)
+    sys.exit(run_loop(analyze_command.analyze(text, timeout, request)))
 
 
 def main() -> None:

@@ -33,6 +33,8 @@ SERVICE_MODULES: dict[str, str] = {
     "sensors": "services.sensors",
     "tactile": "services.tactile",
     "arm": "services.arm",
+    "llm": "services.llm",
+    "segmentation": "services.segmentation",
     "orchestrator": "services.orchestrator",
     "safety": "services.safety",
     "gateway": "gateway",

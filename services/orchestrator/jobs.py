@@ -101,9 +101,9 @@ class JobRunner:
                 self._record_cancel(job.job_id)
 
     async def _run(self, job: JobStatus) -> None:
-        async def report(stage: str, progress: float, message: str) -> None:
+        async def report(stage: str, progress: float, message: str, data: dict | None = None) -> None:
             nonlocal job
-            job = self._emit(job, stage=stage, progress=progress, message=message)
+            job = self._emit(job, stage=stage, progress=progress, message=message, data=data)
 
         try:
             answer = await self.pipeline(job.request, report)
@@ -118,8 +118,9 @@ class JobRunner:
             log.exception("pipeline crashed", extra={"job_id": job.job_id})
             self._emit(job, state="failed", message=str(exc), error=JobError(code="internal", message=str(exc)))
         else:
+            timings = answer.timings.model_dump(mode="json") if answer.timings else None
             self._emit(job, state="succeeded", progress=1.0, message="done", answer=answer,
-                       data={"answer": answer.text})
+                       data={"answer": answer.text, "timings": timings})
 
     async def _after_cancel(self) -> None:
         """Stop what the job set moving (the arm), best effort: the cancel must not fail on it."""

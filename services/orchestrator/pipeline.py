@@ -1,22 +1,31 @@
 """The TactEx analysis pipeline: parse → find → touch each object → estimate hardness → answer.
 
-Every step is a typed call to the service that owns it; a missing or failing service fails the job
-with that service's typed error. `report` moves the job's stage and progress.
+Every step is a typed call to the service that owns it. Parsing and finding must succeed (a failure
+fails the job with that service's typed error); after that a failing object (probe refused, model
+error, arm gone) is reported as such and the job goes on, so the answer says what could be measured.
+`report` moves the job's stage and progress; stage timings travel in the events and the answer.
 """
 
 from __future__ import annotations
 
+import logging
+import time
 from collections.abc import Awaitable, Callable
+from typing import Any
 
 from schemas.analysis import AnalysisAnswer, AnalysisRequest, AnswerRequest, ObjectReport
-from schemas.arm import ArmCommandRequest, Home, Probe, Stop
+from schemas.arm import ArmCommandRequest, ArmResult, Home, Probe, Stop
 from schemas.hardness import HardnessRequest
-from schemas.perception import DetectRequest
+from schemas.perception import Detection, DetectRequest
 from schemas.topics import ARM_COMMAND, DETECT, HARDNESS, LLM_ANSWER, LLM_PARSE
-from services.core import InternalError, Node, ServiceUnavailable
+from services.core import InternalError, Node, ServiceError, ServiceUnavailable
+from services.orchestrator.selection import press_order, select
 from services.orchestrator.settings import OrchestratorSettings
+from services.orchestrator.timings import StageClock
 
-Report = Callable[[str, float, str], Awaitable[None]]
+log = logging.getLogger(__name__)
+
+Report = Callable[..., Awaitable[None]]  # (stage, progress, message, data=None)
 
 REQUIRED_SERVICES = ("llm", "segmentation", "arm", "tactile")
 
@@ -35,30 +44,94 @@ async def require_services(node: Node, services: tuple[str, ...] = REQUIRED_SERV
                                  details={"missing": missing})
 
 
+async def _probe(node: Node, settings: OrchestratorSettings, detection: Detection, clock: StageClock) -> ArmResult:
+    probe = Probe(target=detection.centroid_base, sensor=settings.tactile_sensor,
+                  max_force_n=settings.probe_max_force_n)
+    started = time.perf_counter()
+    request = ArmCommandRequest(command=probe, timeout_s=settings.probe_timeout_s)
+    result = await node.call(ARM_COMMAND, request, arm=settings.arm, timeout=settings.probe_timeout_s + 5)
+    if result.press is None:
+        raise InternalError("the arm answered a probe without a press sequence")
+    clock.arm(time.perf_counter() - started, robot_total_s=result.duration_s, robot_press_s=result.press.duration_s)
+    return result
+
+
+async def _touch(node: Node, settings: OrchestratorSettings, detection: Detection, clock: StageClock) -> ObjectReport:
+    """Probe one object and estimate its hardness; a failure becomes the report's `error`."""
+    found = ObjectReport(kind=detection.label, position_base=detection.centroid_base, score=detection.score)
+    try:
+        result = await _probe(node, settings, detection, clock)
+    except ServiceError as exc:
+        return found.model_copy(update={"error": f"probe failed: {exc.message}"})
+    try:
+        with clock.stage("tactile_prediction_s"):
+            hardness = await node.call(HARDNESS, HardnessRequest(press=result.press))
+    except ServiceError as exc:
+        return found.model_copy(update={"error": f"hardness model failed: {exc.message}"})
+    return found.model_copy(update={"shore00": hardness.shore00, "uncertainty": hardness.uncertainty})
+
+
+async def _answer(node: Node, request: AnswerRequest) -> AnalysisAnswer:
+    """The llm service's answer; when it is down or fails, the embedded writer's (same rules, in process)."""
+    try:
+        return await node.call(LLM_ANSWER, request)
+    except ServiceError as exc:
+        from services.llm.answerer import Answerer
+        from services.llm.settings import LlmSettings
+
+        log.warning("llm.answer failed; writing the embedded answer", extra={"error": str(exc)})
+        answer = await Answerer(LlmSettings(backend="rules")).answer(request)
+        return answer.model_copy(update={"fallback_reason": f"llm service failed: {exc.message}"})
+
+
 async def analyze(node: Node, settings: OrchestratorSettings, request: AnalysisRequest,
                   report: Report) -> AnalysisAnswer:
+    clock = StageClock()
     await report("check", 0.0, "checking services")
     await require_services(node)
     await report("parse", 0.05, "parsing the request")
     plan = await node.call(LLM_PARSE, request)
-    await report("segment", 0.1, "finding objects")
-    wanted = [o.kind for o in plan.objects]
-    found = await node.call(DETECT, DetectRequest(labels=wanted, camera=request.camera))
-    targets = [d for d in found.detections if d.centroid_base is not None]
+    await report("segment", 0.1, "finding objects", {"plan": plan.model_dump(mode="json")})
+    with clock.stage("centroid_s"):
+        found = await node.call(DETECT, DetectRequest(labels=[o.kind for o in plan.objects], camera=request.camera))
+    chosen = select(plan, found.detections)
+    targets = press_order(chosen.targets)
+    await report("touch", 0.15, f"found {len(found.detections)} objects; pressing {len(targets)}",
+                 {"detections": [{"label": d.label, "score": round(d.score, 3)} for d in found.detections],
+                  "centroid_s": round(clock.wall.centroid_s, 3)})
     reports: list[ObjectReport] = []
+    arm_gone: str | None = None
     for i, detection in enumerate(targets):
-        progress = 0.15 + 0.75 * i / max(len(targets), 1)
-        await report("touch", progress, f"pressing {detection.label} {i + 1}/{len(targets)}")
-        probe = Probe(target=detection.centroid_base, sensor=settings.tactile_sensor)
-        result = await node.call(ARM_COMMAND, ArmCommandRequest(command=probe), arm=settings.arm)
-        if result.press is None:
-            raise InternalError("the arm answered a probe without a press sequence")
-        hardness = await node.call(HARDNESS, HardnessRequest(press=result.press))
-        reports.append(ObjectReport(kind=detection.label, position_base=detection.centroid_base,
-                                    shore00=hardness.shore00, uncertainty=hardness.uncertainty))
-    seen = {r.kind for r in reports}
-    reports += [ObjectReport(kind=kind) for kind in wanted if kind not in seen]  # "not found" facts
-    if targets:
-        await node.call(ARM_COMMAND, ArmCommandRequest(command=Home()), arm=settings.arm)
+        if arm_gone:
+            reports.append(ObjectReport(kind=detection.label, position_base=detection.centroid_base,
+                                        score=detection.score, error=arm_gone))
+            continue
+        await report("touch", 0.15 + 0.75 * i / len(targets), f"pressing {detection.label} {i + 1}/{len(targets)}")
+        done = await _touch(node, settings, detection, clock)
+        reports.append(done)
+        if done.error and "probe failed" in done.error and not await node.alive("arm"):
+            arm_gone = "not pressed: the arm service is down"
+        await report("touch", 0.15 + 0.75 * (i + 1) / len(targets), f"{detection.label} {i + 1}/{len(targets)}: "
+                     + (done.error or f"{done.shore00:.1f} Shore 00"), _object_data(done))
+    if targets and not arm_gone:
+        await _home(node, settings, clock)
     await report("answer", 0.95, "writing the answer")
-    return await node.call(LLM_ANSWER, AnswerRequest(question=request.text, plan=plan, objects=reports))
+    with clock.stage("rest_s"):
+        answer = await _answer(node, AnswerRequest(question=request.text, plan=plan,
+                                                   objects=reports + chosen.missing))
+    timings = clock.finish(objects_pressed=sum(r.shore00 is not None for r in reports))
+    return answer.model_copy(update={"timings": timings})
+
+
+async def _home(node: Node, settings: OrchestratorSettings, clock: StageClock) -> None:
+    started = time.perf_counter()
+    try:
+        result = await node.call(ARM_COMMAND, ArmCommandRequest(command=Home()), arm=settings.arm)
+    except ServiceError as exc:  # the measurements stand; the arm's state is the arm service's to report
+        log.warning("could not send the arm home", extra={"error": str(exc)})
+        return
+    clock.arm(time.perf_counter() - started, robot_total_s=result.duration_s, robot_press_s=0.0)
+
+
+def _object_data(report: ObjectReport) -> dict[str, Any]:
+    return {"object": report.model_dump(mode="json", exclude_none=True)}

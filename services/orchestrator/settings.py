@@ -15,3 +15,6 @@ class OrchestratorSettings(BaseSettings):
     max_queued: int = Field(100, ge=1, description="submissions beyond this are refused (conflict)")
     arm: str = "main"
     tactile_sensor: str = "gelsight"
+    probe_timeout_s: float = Field(120.0, gt=0, description="one probe, wall time (a loaded machine slows the rig)")
+    probe_max_force_n: float = Field(25.0, gt=0, description="a probe aborts above this wrist force; 2 mm into an "
+                                                         "unripe banana (Shore 00 ~88) takes ~15 N")
