@@ -18,7 +18,7 @@ from services.llm.regions import region_of
 from services.orchestrator.scenarios import ScenarioCase, grade
 from sim_rig.scene import Scene, SceneObject
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(900)]  # calibration + a whole stack + two jobs: ~2–4 min
 
 # The shipped CPU model's errors on rig fruit reach ~17 Shore 00 (docs/results/hardness.md: an unripe banana
 # at ~88 reads ~72): this test checks the pipeline delivers the model's value for the right object, not

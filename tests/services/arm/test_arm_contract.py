@@ -46,6 +46,8 @@ async def start(bus: Bus, node: Node, scene: str, arm_env: dict[str, str] | None
     states = node.subscribe(ARM_STATE, arm="main")
     bus.spawn("-m", "services.arm", env=arm_env)
     await wait_alive(node, "arm", timeout=30)
+    if touch:  # the tactile service loads its hardness model before it counts as alive
+        await wait_alive(node, "tactile", timeout=90)
     await asyncio.wait_for(states.recv(), 15)  # the backend is connected once the arm state flows
     node.release(states)
 
