@@ -45,16 +45,15 @@ def calibrate(workdir: Path) -> None:
                    stdout=subprocess.DEVNULL, env={"MUJOCO_GL": "egl", **os.environ})
 
 
-async def run_case(node, case: ScenarioCase, timeout_s: float) -> tuple[JobStatus, float]:  # noqa: ANN001
+async def run_case(node, case: ScenarioCase, timeout_s: float) -> JobStatus:  # noqa: ANN001
     scene_text = yaml.safe_dump(case.scene.model_dump(mode="json"), sort_keys=False)
     await node.call(RIG_SCENE_LOAD, SceneLoad(text=scene_text))
-    started = time.perf_counter()
     submitted = await node.call(JOB_SUBMIT, AnalysisRequest(text=case.question))
     deadline = time.monotonic() + timeout_s
     while True:
         job = await node.call(JOB_GET, JobQuery(job_id=submitted.job_id))
         if job.state in TERMINAL_STATES or time.monotonic() > deadline:
-            return job, time.perf_counter() - started
+            return job
         await asyncio.sleep(0.1)
 
 
@@ -76,7 +75,7 @@ async def run(args: argparse.Namespace) -> dict:
         for scenario in SCENARIOS:
             for i in range(args.scenes):
                 case = build(scenario, args.seed + i)
-                job, _ = await run_case(stack.node, case, args.timeout)
+                job = await run_case(stack.node, case, args.timeout)
                 got = grade(case, job.answer, job.error.message if job.error else job.state)
                 grades[scenario].append(got)
                 status = "ok" if got.success else "FAIL " + "; ".join(got.failures)
