@@ -105,6 +105,8 @@ class DepthFilterRequest(Message):
 
     camera: str = "table"
     frames: int = Field(10, ge=1, le=60)
+    fresh: bool = Field(True, description="only frames captured after the request arrived, so a scene that "
+                        "just changed (objects placed, arm moved away) is not mixed with the old one")
 
 
 SensorKind = Literal["camera", "tactile", "audio", "scale", "wrench"]

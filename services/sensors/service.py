@@ -159,9 +159,14 @@ class Sensors:
         if request.frames > self.settings.depth_history:
             raise BadRequest(f"only the last {self.settings.depth_history} depth frames are kept "
                              "(TACTEX_SENSORS_DEPTH_HISTORY)")
-        if not await wait_for(device, lambda: len(self.depth) >= request.frames, self.settings.wait_for_data_s):
-            raise ServiceUnavailable(f"camera {device.name!r} has given {len(self.depth)} of the "
-                                     f"{request.frames} depth frames asked for")
+        start = device.frames
+        def enough() -> bool:
+            return (device.frames - start if request.fresh else len(self.depth)) >= request.frames
+
+        if not await wait_for(device, enough, self.settings.wait_for_data_s):
+            given = device.frames - start if request.fresh else len(self.depth)
+            raise ServiceUnavailable(f"camera {device.name!r} has given {given} of the "
+                                     f"{request.frames} {'new ' if request.fresh else ''}depth frames asked for")
         depths, latest = list(self.depth)[-request.frames:], self.latest_frame  # taken together, on the loop
         assert latest is not None
         depth = await asyncio.to_thread(median_depth, depths)

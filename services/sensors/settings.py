@@ -30,5 +30,5 @@ class SensorsSettings(BaseSettings):
     calibration_dir: Path = Path("var/calibration")
     depth_history: int = Field(60, ge=1, le=600, description="depth frames kept for the median (requests ask ≤ 60)")
     audio_buffer_s: float = Field(30.0, gt=0, description="ring buffer length; windows ask ≤ 30 s")
-    wait_for_data_s: float = Field(1.5, ge=0, description="how long a query waits for missing frames or samples")
+    wait_for_data_s: float = Field(3.0, ge=0, description="how long a query waits for missing frames or samples")
     stale_after_s: float = Field(2.0, gt=0, description="a device silent this long makes health degraded")

@@ -73,6 +73,10 @@ async def test_canonical_streams_filtered_depth_audio_window_and_errors(rig: Non
     print(f"depth noise on the table patch: single {single * 1e3:.3f} mm, "
           f"median of 10 {detrended_std(filtered.depth) * 1e3:.3f} mm")
     assert detrended_std(filtered.depth) < 0.7 * single
+    # fresh (the default) waits for frames captured after the request; the newest buffered frame is older
+    stale = await node.call(DEPTH_FILTERED, DepthFilterRequest(frames=10, fresh=False), camera="table")
+    fresh = await node.call(DEPTH_FILTERED, DepthFilterRequest(frames=10), camera="table")
+    assert fresh.stamp.t > stale.stamp.t
 
     window = await node.call(AUDIO_WINDOW, AudioWindowRequest(seconds=1.0, sample_rate=16000), mic="gripper")
     assert window.sample_rate == 16000 and window.pcm.shape == (16000, 1) and window.pcm.dtype == np.float32
