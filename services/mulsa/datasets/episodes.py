@@ -19,10 +19,6 @@ class EpisodePlan:
     seed: int
     split: str
 
-    @property
-    def stem(self) -> str:
-        return f"episode_{self.index:06d}"
-
     def as_dict(self) -> dict:
         return asdict(self)
 

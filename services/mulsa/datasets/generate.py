@@ -1,5 +1,5 @@
 """`tactex dataset generate mulsa-packing|mulsa-pouring`: plan, skip episodes already on disk, record the
-rest (in W spawned workers), then write meta/episodes.jsonl, meta/info.json and the dataset card.
+rest (in W spawned workers), then (re)build meta/episodes + meta/tasks, write meta/info.json and the card.
 Results do not depend on W: each episode is seeded from the dataset seed and its index."""
 
 from __future__ import annotations
@@ -12,15 +12,11 @@ from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
-from services.mulsa.datasets.episodes import VAL_EVERY, EpisodePlan, plan
-from services.mulsa.datasets.storage import (
-    FORMAT_VERSION,
-    STREAMS,
-    is_written,
-    read_meta,
-    write_atomic,
-    write_episode,
-)
+from services.mulsa.datasets.episodes import EpisodePlan, plan
+from services.mulsa.datasets.index import write_index
+from services.mulsa.datasets.info import dataset_info
+from services.mulsa.datasets.layout import INFO_PATH
+from services.mulsa.datasets.storage import is_written, remove_partial, write_atomic, write_episode
 from services.tactile.datasets.runner import Progress
 
 
@@ -81,14 +77,13 @@ def generate(name: str, out: Path | str, episodes: int | None = None, workers: i
     spec = get(name)
     task = TASKS[spec.task]
     out = Path(out)
-    (out / "data").mkdir(parents=True, exist_ok=True)
-    for stale in (out / "data").glob(".*.tmp.npz"):  # left by an interrupted run
-        stale.unlink()
+    out.mkdir(parents=True, exist_ok=True)
+    remove_partial(out)  # what an interrupted run left half-written
     count = spec.default_episodes if episodes is None else episodes
     if count < 1:
         raise ValueError("episodes must be at least 1")
     plans = plan(spec.task, task.variants, count, seed)
-    todo = [(p.as_dict(), str(out)) for p in plans if not is_written(out, p.stem)]
+    todo = [(p.as_dict(), str(out)) for p in plans if not is_written(out, p.index)]
     t0 = time.perf_counter()
     bar = Progress(len(todo), name) if progress and todo else None
     durations: list[float] = []
@@ -103,11 +98,10 @@ def generate(name: str, out: Path | str, episodes: int | None = None, workers: i
         if pool:
             pool.close()
             pool.join()
-    metas = [read_meta(out, p.stem) for p in plans]
-    write_atomic(out / "meta" / "episodes.jsonl", "".join(json.dumps(m) + "\n" for m in metas))
+    metas = write_index(out, [p.index for p in plans])
     sensors = task.default_config().sensors
-    info = _info(spec, sensors, task.num_actions)
-    write_atomic(out / "meta" / "info.json", json.dumps(info, indent=1) + "\n")
+    info = dataset_info(out, metas, spec.task, sensors, task.num_actions)
+    write_atomic(out / INFO_PATH, json.dumps(info, indent=1) + "\n")
     mean_s = sum(durations) / len(durations) if durations else 0.0
     card = _card(spec, metas, seed, count, command, workers, mean_s, info, len(durations))
     previous = out / "card.json"
@@ -118,37 +112,12 @@ def generate(name: str, out: Path | str, episodes: int | None = None, workers: i
     return GenerateResult(out, count, len(durations), count - len(durations), time.perf_counter() - t0, mean_s)
 
 
-def _info(spec: DatasetSpec, sensors, num_actions: int) -> dict:
-    h, w = sensors.image_hw
-    th, tw = sensors.tactile_hw
-    hz = sensors.control_hz
-    return {
-        "format": FORMAT_VERSION,
-        "task": spec.task,
-        "fps": hz,
-        "num_actions": num_actions,
-        "audio": {"sample_rate": 44100, "channels": ["gripper", "base_or_cup"], "samples_per_step": round(44100 / hz)},
-        "streams": {s: {"shape": [th, tw, 3] if s == "tactile" else [h, w, 3], "dtype": "uint8",
-                        "path": f"images/{s}/episode_XXXXXX/frame_XXXXXX.png"} for s in STREAMS},
-        "table": {
-            "action": "int16 label (services.mulsa.actions)",
-            "pose": "float32 (T, 6): TCP x, y, z (m), roll, pitch, yaw (rad), robot base frame",
-            "torques": "float32 (T, 7): joint torques (N·m) incl. gravity compensation",
-            "scale_g": "float32 (T,): scale reading, tared at the episode start (g)",
-            "shear_mm": "float32 (T, 2): left-pad gel shear from the tangential load (mm)",
-            "time_s": "float32 (T,)",
-            "success": "bool (T,): true on the last step of a successful episode",
-            "truth_*": "privileged per-step state (never an input to a policy)",
-        },
-        "splits": f"every {VAL_EVERY}th episode of each variant is 'val', the rest 'train'",
-    }
-
-
 def _card(spec: DatasetSpec, metas: list[dict], seed: int, count: int, command: str, workers: int,
           mean_s: float, info: dict, timed: int) -> dict:
     import cv2
     import mujoco
     import numpy as np
+    import pyarrow
 
     by_variant: dict[str, list[dict]] = {}
     for m in metas:
@@ -160,7 +129,7 @@ def _card(spec: DatasetSpec, metas: list[dict], seed: int, count: int, command: 
         "created_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
         "command": command,
         "versions": {"python": platform.python_version(), "numpy": np.__version__, "mujoco": mujoco.__version__,
-                     "opencv": cv2.__version__},
+                     "opencv": cv2.__version__, "pyarrow": pyarrow.__version__},
         "seeds": {"dataset": seed, "per_episode": "SeedSequence([dataset seed, crc32(task), index]) → 31 bits"},
         "counts": {"episodes": count, "steps": sum(m["length"] for m in metas),
                    "by_split": dict(sorted(Counter(m["split"] for m in metas).items())),
@@ -183,6 +152,8 @@ def _card_markdown(card: dict) -> str:
     for variant, stats in card["expert"].items():
         lines.append(f"| {variant} | {card['counts']['by_variant'][variant]} | {stats['success_rate']} |"
                      f" {stats['mean_length']} |")
-    lines += ["", "Layout: see `meta/info.json` (npz + PNG; read with"
-              " `services.mulsa.datasets.iter_samples`).", ""]
+    lines += ["", "Layout: LeRobotDataset v3 (`meta/info.json`): one parquet table per episode under `data/`,"
+              " PNG frames under `images/`, 44.1 kHz audio as npy under `audio/`, episode and task tables under"
+              " `meta/`. Read with `services.mulsa.datasets.iter_samples`; details in"
+              " services/mulsa/datasets/README.md.", ""]
     return "\n".join(lines)

@@ -12,7 +12,7 @@
     action                 int                  packing 9·ix+3·iy+iz, pouring 3·ix+iφ
 
 H × W is what the dataset stores (96 × 128 by default, in meta/info.json). An episode is decoded once
-(its PNGs, its audio resampled 44.1 → 16 kHz) and then sliced per step.
+(its parquet table, its PNGs, its audio resampled 44.1 → 16 kHz) and then sliced per step.
 """
 
 from __future__ import annotations
@@ -22,13 +22,13 @@ from pathlib import Path
 
 import numpy as np
 
-from services.mulsa.datasets.storage import STREAMS, read_episodes, read_frames, read_table
-from sim_rig.audio.features import resample
+from services.mulsa.datasets.index import read_episodes
+from services.mulsa.datasets.layout import STREAMS
+from services.mulsa.datasets.storage import read_frames, read_table
+from services.mulsa.policy.audio import RECORD_RATE, SAMPLE_RATE, to_policy_rate
 
 HISTORY = 6
 FRAME_SKIP = 5  # 0.5 s between history frames at 10 Hz
-RECORD_RATE = 44100
-SAMPLE_RATE = 16000
 AUDIO_SECONDS = 3.0
 SPLITS = ("train", "val", "all")
 
@@ -38,14 +38,22 @@ def history_indices(t: int) -> np.ndarray:
     return np.maximum(t - FRAME_SKIP * np.arange(HISTORY - 1, -1, -1), 0)
 
 
-def audio_window(audio16: np.ndarray, t: int, step_samples: int) -> np.ndarray:
-    """The 3 s ending with control step t (its end is sample (t+1)·step), zero-padded at the front."""
+RESAMPLE_BLOCK = 441  # 441 samples at 44.1 kHz are exactly 160 at 16 kHz
+MARGIN_S = 0.2  # resampled beyond the window, so the filter's start-up stays outside it
+
+
+def recent_audio(raw: np.ndarray, end: int) -> np.ndarray:
+    """(C, n) at 44.1 kHz → (C, 48000) at 16 kHz: the 3 s ending at raw sample `end`, zero-padded before the
+    start. Resampled from the audio up to `end` only — what the closed loop has at that step — so the
+    (non-causal) resampling filter never sees the future and training and control get the same samples."""
+    keep = int((AUDIO_SECONDS + MARGIN_S) * RECORD_RATE) // RESAMPLE_BLOCK * RESAMPLE_BLOCK
+    start = max(end - keep, 0) // RESAMPLE_BLOCK * RESAMPLE_BLOCK
+    segment = to_policy_rate(raw[..., start:end])
     n = int(AUDIO_SECONDS * SAMPLE_RATE)
-    end = (t + 1) * step_samples
-    start = end - n
-    out = np.zeros((audio16.shape[0], n), np.float32)
-    lo = max(start, 0)
-    out[:, lo - start:] = audio16[:, lo:end]
+    out = np.zeros((raw.shape[0], n), np.float32)
+    k = min(n, segment.shape[-1])
+    if k:
+        out[:, n - k:] = segment[:, segment.shape[-1] - k:]
     return out
 
 
@@ -56,13 +64,10 @@ def iter_samples(root: Path | str, split: str = "train") -> Iterator[dict[str, n
     for meta in read_episodes(root):
         if split != "all" and meta["split"] != split:
             continue
-        stem = f"episode_{meta['index']:06d}"
-        table = read_table(root, stem)
-        frames = {s: read_frames(root, s, stem) for s in STREAMS}
+        table = read_table(root, meta["index"])
+        frames = {s: read_frames(root, s, meta["index"]) for s in STREAMS}
         steps = len(table["action"])
         step_in = table["audio"].shape[1] // steps
-        step_out = int(round(step_in * SAMPLE_RATE / RECORD_RATE))
-        audio16 = np.stack([resample(ch, RECORD_RATE, SAMPLE_RATE) for ch in table["audio"]]).astype(np.float32)
         for t in range(steps):
             idx = history_indices(t)
             yield {
@@ -73,7 +78,7 @@ def iter_samples(root: Path | str, split: str = "train") -> Iterator[dict[str, n
                 "wrist": frames["wrist"][idx],
                 "tactile": frames["tactile"][idx],
                 "tactile_first": frames["tactile"][0],
-                "audio": audio_window(audio16, t, step_out),
+                "audio": recent_audio(table["audio"], (t + 1) * step_in),
                 "torques": table["torques"][idx].astype(np.float32),
                 "pose": table["pose"][t].astype(np.float32),
                 "action": int(table["action"][t]),

@@ -12,14 +12,24 @@ import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import numpy as np
 import torch
+from scipy.signal import resample_poly
 
+RECORD_RATE = 44_100  # the rig's (and a contact mic's) recording rate
 SAMPLE_RATE = 16_000
 N_FFT = 400
 HOP = 160
 N_MELS = 64
 FRAMES = 300
 LOG_EPS = 1e-8
+
+
+def to_policy_rate(pcm: np.ndarray) -> np.ndarray:
+    """44.1 kHz → 16 kHz along the last axis, float32. A polyphase FIR (160/441) is local: resampling the
+    last seconds of a stream gives the samples that resampling the whole episode gives (away from the
+    cut), so the closed loop sees what training saw; an FFT resampler would wrap the episode's ends."""
+    return resample_poly(np.asarray(pcm, dtype=np.float64), 160, 441, axis=-1).astype(np.float32)
 
 
 def hz_to_mel(freq: torch.Tensor) -> torch.Tensor:

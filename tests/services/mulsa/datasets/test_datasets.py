@@ -1,18 +1,25 @@
-"""MULSA demonstration datasets: write → read round trip, the sample contract, resuming, the CLI."""
+"""MULSA demonstration datasets: write → read round trip, the LeRobot v3 layout, the sample contract,
+resuming, the CLI."""
 
 from __future__ import annotations
 
 import json
+from types import SimpleNamespace
 
 import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
 import pytest
 from typer.testing import CliRunner
 
-from services.mulsa.datasets import iter_samples
+from services.mulsa.datasets import iter_samples, read_episodes, read_frames, read_table
 from services.mulsa.datasets.episodes import plan
+from services.mulsa.datasets.index import read_tasks, write_index
+from services.mulsa.datasets.info import dataset_info
+from services.mulsa.datasets.layout import STREAMS, audio_path, data_path, image_dir
 from services.mulsa.datasets.record import EpisodeRecord
-from services.mulsa.datasets.samples import audio_window, history_indices
-from services.mulsa.datasets.storage import STREAMS, read_frames, read_table, write_atomic, write_episode
+from services.mulsa.datasets.samples import history_indices, recent_audio
+from services.mulsa.datasets.storage import is_written, remove_partial, write_episode
 
 H, W = 24, 32
 
@@ -28,31 +35,90 @@ def _record(index: int, steps: int, rng: np.random.Generator) -> EpisodeRecord:
         "shear_mm": rng.normal(size=(steps, 2)).astype(np.float32),
         "time_s": (np.arange(steps) / 10).astype(np.float32),
         "success": np.arange(steps) == steps - 1,
+        "truth_bump_n": np.where(rng.random(steps) < 0.5, np.nan, rng.random(steps)).astype(np.float32),
     }
     audio = (0.1 * rng.normal(size=(2, steps * 4410))).astype(np.float32)
-    meta = {**episode.as_dict(), "length": steps, "success": True}
+    meta = {**episode.as_dict(), "length": steps, "success": index % 2 == 0, "seconds": 1.25 + index}
+    if index == 1:
+        meta["pour_error_g"] = -0.375  # a summary figure only some episodes have: null in the others' rows
     return EpisodeRecord(episode, frames, table, audio, meta)
 
 
 def _dataset(tmp_path, lengths=(12, 40)) -> list[EpisodeRecord]:
     rng = np.random.default_rng(0)
     records = [_record(i, n, rng) for i, n in enumerate(lengths)]
-    for r in records:
+    for r in reversed(records):  # parallel workers finish in any order
         write_episode(tmp_path, r)
-    write_atomic(tmp_path / "meta" / "episodes.jsonl", "".join(json.dumps(r.meta) + "\n" for r in records))
+    write_index(tmp_path, [r.plan.index for r in records])
     return records
 
 
 def test_round_trip_gives_back_the_same_arrays(tmp_path) -> None:
     records = _dataset(tmp_path)
+    assert read_episodes(tmp_path) == [r.meta for r in records]
     for r in records:
-        table = read_table(tmp_path, r.plan.stem)
+        table = read_table(tmp_path, r.plan.index)
+        assert sorted(table) == sorted([*r.table, "audio"])
         np.testing.assert_array_equal(table["audio"], r.audio)
+        assert table["audio"].dtype == np.float32
         for key, value in r.table.items():
             np.testing.assert_array_equal(table[key], value)
-            assert table[key].dtype == value.dtype
+            assert table[key].dtype == value.dtype and table[key].shape == value.shape
         for stream in STREAMS:
-            np.testing.assert_array_equal(read_frames(tmp_path, stream, r.plan.stem), r.frames[stream])
+            np.testing.assert_array_equal(read_frames(tmp_path, stream, r.plan.index), r.frames[stream])
+
+
+def test_files_follow_the_lerobot_v3_layout(tmp_path) -> None:
+    _dataset(tmp_path)
+    assert data_path(tmp_path, 1) == tmp_path / "data/chunk-000/episode-000001.parquet"
+    assert audio_path(tmp_path, 1) == tmp_path / "audio/chunk-000/episode-000001.npy"
+    assert (image_dir(tmp_path, "wrist", 1) / "frame-000039.png").is_file()
+    assert image_dir(tmp_path, "wrist", 1) == tmp_path / "images/observation.images.wrist/episode-000001"
+    data = pq.read_table(data_path(tmp_path, 1))
+    assert data.column_names[:4] == ["index", "episode_index", "frame_index", "task_index"]
+    assert {"action", "observation.state", "observation.torques", "observation.scale_g", "observation.shear_mm",
+            "timestamp", "next.success", "truth_bump_n"} <= set(data.column_names)
+    assert data.column("index").to_pylist() == list(range(12, 52))  # dataset-wide: after episode 0's 12 frames
+    assert data.column("frame_index").to_pylist() == list(range(40))
+    assert set(data.column("episode_index").to_pylist()) == {1} and set(data.column("task_index").to_pylist()) == {0}
+    state = data.schema.field("observation.state").type
+    assert pa.types.is_fixed_size_list(state) and (state.list_size, state.value_type) == (6, pa.float32())
+    episodes = pq.read_table(tmp_path / "meta/episodes/chunk-000/file-000.parquet").to_pylist()
+    assert [(e["episode_index"], e["length"], e["dataset_from_index"], e["dataset_to_index"]) for e in episodes] == \
+        [(0, 12, 0, 12), (1, 40, 12, 52)]
+    assert episodes[0]["tasks"] == read_tasks(tmp_path) and len(read_tasks(tmp_path)) == 1
+    assert episodes[0]["pour_error_g"] is None and episodes[1]["pour_error_g"] == -0.375
+    assert pq.read_table(tmp_path / "meta/tasks.parquet").column("task_index").to_pylist() == [0]
+    sensors = SimpleNamespace(image_hw=(H, W), tactile_hw=(H, W), control_hz=10)
+    info = dataset_info(tmp_path, read_episodes(tmp_path), "packing", sensors, 27)
+    assert (info["codebase_version"], info["fps"], info["total_episodes"], info["total_frames"]) == ("v3.0", 10, 2, 52)
+    features = info["features"]
+    assert features["observation.state"]["shape"] == [6] and features["observation.state"]["names"][3] == "roll"
+    assert features["action"] == {**features["action"], "dtype": "int16", "shape": [1], "num_classes": 27}
+    assert features["next.success"]["dtype"] == "bool" and features["index"]["dtype"] == "int64"
+    assert features["observation.images.tactile"]["dtype"] == "image"
+    assert info["audio"]["samples_per_step"] == 4410 and "audio" not in features  # an extra: no v3 audio type
+    assert info["data_path"].format(chunk_index=0, episode_index=1) == "data/chunk-000/episode-000001.parquet"
+
+
+def test_an_interrupted_episode_is_not_counted_and_the_index_is_rebuilt(tmp_path) -> None:
+    rng = np.random.default_rng(1)
+    first, second = _record(0, 5, rng), _record(1, 7, rng)
+    write_episode(tmp_path, second)
+    assert is_written(tmp_path, 1) and not is_written(tmp_path, 0)
+    assert pq.read_table(data_path(tmp_path, 1)).column("index").to_pylist()[0] == 0  # not yet known
+    # an interrupted write of episode 0: its images landed, the parquet file (written last) did not
+    (tmp_path / "data/chunk-000/.episode-000000.parquet.tmp").write_bytes(b"half")
+    (image_dir(tmp_path, "table", 0).parent / ".episode-000000.tmp").mkdir(parents=True)
+    remove_partial(tmp_path)
+    assert not list(tmp_path.rglob(".*.tmp"))
+    write_index(tmp_path, [1])
+    assert [m["index"] for m in read_episodes(tmp_path)] == [1]
+    write_episode(tmp_path, first)  # the resumed run
+    write_index(tmp_path, [0, 1])
+    assert pq.read_table(data_path(tmp_path, 1)).column("index").to_pylist() == list(range(5, 12))
+    assert read_episodes(tmp_path) == [first.meta, second.meta]
+    np.testing.assert_array_equal(read_table(tmp_path, 1)["pose"], second.table["pose"])
 
 
 def test_samples_follow_the_contract(tmp_path) -> None:
@@ -78,11 +144,18 @@ def test_samples_follow_the_contract(tmp_path) -> None:
     assert np.abs(early["audio"][:, -6400:]).mean() > 0.01
 
 
-def test_audio_window_and_history_indices() -> None:
-    audio16 = np.arange(2 * 16000, dtype=np.float32).reshape(2, 16000)
-    window = audio_window(audio16, 4, 1600)
-    assert window.shape == (2, 48000)
-    np.testing.assert_array_equal(window[:, -8000:], audio16[:, :8000])
+def test_recent_audio_window_and_history_indices() -> None:
+    t = np.arange(10 * 44100) / 44100
+    raw = np.stack([np.sin(2 * np.pi * 300 * t), np.sin(2 * np.pi * 1000 * t)]).astype(np.float32)
+    early = recent_audio(raw, 22050)  # 0.5 s in: all but the last 0.5 s is padding
+    assert early.shape == (2, 48000) and not early[:, :40000].any()
+    late = recent_audio(raw, 8 * 44100)  # the 3 s ending at 8 s: a 300 Hz / 1000 Hz tone at 16 kHz
+    expected = np.stack([np.sin(2 * np.pi * f * (5 + np.arange(48000) / 16000)) for f in (300, 1000)])
+    np.testing.assert_allclose(late[:, 1000:-1000], expected[:, 1000:-1000], atol=2e-3)
+    # only the audio up to `end` counts: what comes later does not change the window
+    cut = raw.copy()
+    cut[:, 8 * 44100:] = 0
+    np.testing.assert_array_equal(recent_audio(cut, 8 * 44100), late)
     np.testing.assert_array_equal(history_indices(7), [0, 0, 0, 0, 2, 7])
 
 
@@ -109,6 +182,10 @@ def test_cli_generates_a_packing_episode_and_resumes(tmp_path) -> None:
     assert json.loads(again.output.strip().splitlines()[-1])["skipped"] == 1
     card = json.loads((tmp_path / "card.json").read_text())
     assert card["expert"]["hard_slanted"]["success_rate"] == 1.0
+    info = json.loads((tmp_path / "meta/info.json").read_text())
+    assert info["codebase_version"] == "v3.0" and info["total_episodes"] == 1
+    assert info["total_frames"] == card["counts"]["steps"] == len(read_table(tmp_path, 0)["action"])
+    assert info["features"]["observation.images.table"]["shape"] == [96, 128, 3]
     samples = list(iter_samples(tmp_path, "train"))
     assert samples and samples[0]["table"].shape == (6, 96, 128, 3)
     labels = {s["action"] for s in samples}

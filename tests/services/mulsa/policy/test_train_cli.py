@@ -10,14 +10,15 @@ from typer.testing import CliRunner
 
 from services.cli.main import app
 from services.mulsa.datasets.episodes import plan
+from services.mulsa.datasets.index import write_index
+from services.mulsa.datasets.layout import STREAMS
 from services.mulsa.datasets.record import EpisodeRecord
-from services.mulsa.datasets.storage import STREAMS, write_atomic, write_episode
+from services.mulsa.datasets.storage import write_episode
 from services.mulsa.policy.checkpoints import load_checkpoint
 
 
 def _tiny_dataset(root, steps=(6, 5)) -> None:
     rng = np.random.default_rng(0)
-    metas = []
     for index, n in enumerate(steps):
         episode = plan("pouring", ("start_60g", "start_100g"), len(steps), seed=1)[index]
         table = {"action": rng.integers(0, 9, n).astype(np.int16),
@@ -30,8 +31,7 @@ def _tiny_dataset(root, steps=(6, 5)) -> None:
         audio = (0.1 * rng.normal(size=(2, n * 4410))).astype(np.float32)
         meta = {**episode.as_dict(), "length": n, "success": True}
         write_episode(root, EpisodeRecord(episode, frames, table, audio, meta))
-        metas.append(meta)
-    write_atomic(root / "meta" / "episodes.jsonl", "".join(json.dumps(m) + "\n" for m in metas))
+    write_index(root, list(range(len(steps))))
 
 
 @pytest.mark.slow
