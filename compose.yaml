@@ -39,6 +39,36 @@ services:
       timeout: 5s
       retries: 10
 
+  task_rig:  # the MULSA task rig: answers rig.arm.move like `rig`, so run one or the other
+    <<: *tactex-service
+    profiles: ["mulsa"]
+    command: ["python", "-m", "sim_rig.tasks"]
+    environment:
+      <<: *tactex-env
+      TACTEX_TASK_RIG_TASK: packing
+    healthcheck:
+      test: ["CMD", "tactex", "health-check", "task_rig"]
+      interval: 5s
+      timeout: 5s
+      retries: 10
+
+  mulsa:  # the MULSA policy closed loop (with task_rig, or a real arm and sensors)
+    <<: *tactex-service
+    profiles: ["mulsa"]
+    command: ["python", "-m", "services.mulsa"]
+    environment:
+      <<: *tactex-env
+      TACTEX_MULSA_MODEL_DIR: /app/services/mulsa/models/mulsa-packing-cpu
+    depends_on:
+      router: {condition: service_healthy}
+      arm: {condition: service_healthy}
+      sensors: {condition: service_healthy}
+    healthcheck:
+      test: ["CMD", "tactex", "health-check", "mulsa"]
+      interval: 5s
+      timeout: 5s
+      retries: 20
+
   sensors:
     <<: *tactex-service
     command: ["python", "-m", "services.sensors"]

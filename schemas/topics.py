@@ -21,6 +21,7 @@ from schemas.base import KEY_CHUNK, Transform
 from schemas.hardness import HardnessRequest, HardnessResult
 from schemas.health import HealthQuery, ServiceHealth
 from schemas.jobs import JobEvent, JobList, JobListQuery, JobQuery, JobStatus, JobSubmitted
+from schemas.mulsa import PolicyStart, PolicyStatus, PolicyStep, PolicyStop, TaskInfo, TaskReset, TaskState
 from schemas.perception import ContactState, Detections, DetectRequest, ReferenceSet, SetReference
 from schemas.rig import (
     RigArmMove,
@@ -132,6 +133,11 @@ DETECTIONS = Topic("segmentation.detections", "tactex/{robot}/segmentation/{came
 JOB_EVENTS = Topic("jobs.events", "tactex/{robot}/orchestrator/jobs/{job}/events", JobEvent, N,
                    "progress of one job, seq without gaps")
 
+MULSA_STEP = Topic("mulsa.step", "tactex/{robot}/mulsa/step", PolicyStep, N,
+                   "one closed-loop decision per control tick, with per-modality attention")
+MULSA_STATUS = Topic("mulsa.status", "tactex/{robot}/mulsa/status", PolicyStatus, N,
+                     "the policy service's episode state, on every change")
+
 # rig device streams (the sim backends of services/sensors and services/arm read these)
 RIG_CAMERA = Topic("rig.camera", "tactex/{robot}/rig/camera/{camera}/rgbd", RgbdFrame, L, "rendered RGB-D")
 RIG_TACTILE = Topic("rig.tactile", "tactex/{robot}/rig/tactile/{sensor}/frame", TactileFrame, L, "simulated GelSight")
@@ -142,6 +148,8 @@ RIG_SCALE = Topic("rig.scale", "tactex/{robot}/rig/scale/{scale}/reading", Scale
 RIG_CLOCK = Topic("rig.clock", "tactex/{robot}/rig/clock", RigClock, L, "simulated time")
 RIG_TRUTH = Topic("rig.truth", "tactex/{robot}/rig/truth/objects", Truth, L,
                   "privileged: object poses, labels, hardness (evaluation and tests only)")
+RIG_TASK_STATE = Topic("rig.task.state", "tactex/{robot}/rig/truth/task", TaskState, N,
+                        "privileged: the MULSA episode after each control step (evaluation only)")
 
 # --- queries -----------------------------------------------------------------------------------------
 HEALTH = Query("health", "tactex/{robot}/health/{service}/{instance}", HealthQuery, ServiceHealth,
@@ -185,6 +193,13 @@ RIG_TRUTH_GET = Query("rig.truth.get", "tactex/{robot}/rig/truth/get", TruthQuer
                       "privileged truth now (evaluation and tests only)")
 RIG_TRUTH_MASKS = Query("rig.truth.masks", "tactex/{robot}/rig/truth/masks", TruthMasksQuery, TruthMasks,
                         "privileged: exact object masks of a rig camera (evaluation, tests, oracle only)", 5.0)
+
+RIG_TASK_RESET = Query("rig.task.reset", "tactex/{robot}/rig/task/reset", TaskReset, TaskInfo,
+                       "task rig: start a MULSA episode (variant, seed)", timeout_s=60.0)
+MULSA_START = Query("mulsa.start", "tactex/{robot}/mulsa/start", PolicyStart, PolicyStatus,
+                    "run the loaded policy closed loop", timeout_s=10.0)
+MULSA_STOP = Query("mulsa.stop", "tactex/{robot}/mulsa/stop", PolicyStop, PolicyStatus,
+                   "stop the running episode", timeout_s=10.0)
 
 # Liveliness tokens live under a verbatim `@alive` chunk: `tactex/**` does not match them (DESIGN §7).
 ALIVE_TEMPLATE = "tactex/{robot}/@alive/{service}/{instance}"

@@ -34,6 +34,11 @@ class ArmSettings(BaseSettings):
     press_speed_mps: float = Field(0.01, gt=0, description="probe: 0.25 mm press steps")
     max_delta_m: float = Field(0.02, gt=0, description="largest translation of one delta step")
     max_delta_rad: float = Field(0.2, gt=0, description="largest rotation of one delta step")
+    pour_axis: tuple[float, float, float] = Field((1.0, 0.0, 0.0), description="tool-frame axis a delta step's "
+                                                  "drot_rad turns about: how the held cup is mounted (the MULSA "
+                                                  "task rig's side grasp pours about tool -z)")
+    delta_track_m: float = Field(0.005, gt=0, description="a delta step continues from the previous step's "
+                                 "target while the TCP is this close to it, else from the measured TCP")
 
     # Probe geometry: the target is the object's 3-D centroid, the median of its *visible* surface, which lies
     # below the top. The stepped search starts 30 mm above it; on a taller object the guarded descent before it

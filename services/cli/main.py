@@ -37,6 +37,7 @@ app.add_typer(hardness_commands.eval_app, name="eval")
 hardness_commands.train_app.command("segmentation")(segmentation_commands.train)
 hardness_commands.eval_app.command("segmentation")(segmentation_commands.evaluate)
 hardness_commands.train_app.command("mulsa")(mulsa_commands.train)
+hardness_commands.eval_app.command("mulsa")(mulsa_commands.evaluate)
 app.command()(calibrate_command.calibrate)
 app.command("parse")(llm_commands.parse)
 

@@ -64,3 +64,31 @@ def train(
     metrics = train_run(task, model, read, out, profile=profile, settings=settings, command=command, data=data,
                         log=lambda line: print(line, file=sys.stderr))
     print(json.dumps({"out": str(out), **{k: v for k, v in metrics.items() if k != "history"}}))
+
+
+def evaluate(
+    task: Annotated[str, typer.Option("--task", help="packing or pouring")],
+    model_dirs: Annotated[list[Path], typer.Option("--model-dir", help="policy checkpoint folder; repeat for several")],
+    episodes: Annotated[int, typer.Option("--episodes", min=1, help="closed-loop episodes per base / start weight")]
+    = 20,
+    variants: Annotated[list[str] | None, typer.Option("--variant", help="default: the 4 bases / 60, 110, 120 g")]
+    = None,
+    max_steps: Annotated[int, typer.Option("--max-steps", min=1)] = 200,
+    timeout: Annotated[float, typer.Option("--timeout", help="wall seconds per episode")] = 600.0,
+    workdir: Annotated[Path, typer.Option("--workdir", help="stack folders and per-episode records")]
+    = Path("var/eval/mulsa"),
+) -> None:
+    """Run each policy closed loop through the services (task rig, sensors, arm, mulsa) and write
+    docs/results/mulsa_<task>.md, mulsa.json and attention plots."""
+    import asyncio
+
+    from services.mulsa import evaluation
+
+    if task not in ("packing", "pouring"):
+        raise typer.BadParameter(f"--task must be packing or pouring, got {task!r}")
+    chosen = tuple(variants) if variants else evaluation.default_variants(task)
+    for model_dir in model_dirs:
+        runs = asyncio.run(evaluation.evaluate_model(model_dir, task, chosen, episodes, workdir, max_steps, timeout))
+        name = runs[0].model if runs else model_dir.name
+        figures = evaluation.write_report(task, name, runs, workdir / "episodes")
+        print(json.dumps({"model": name, **{k: v for k, v in figures.items() if k != "attention_mean"}}))

@@ -21,7 +21,7 @@ from pathlib import Path
 
 from services.core.node import Node
 from services.core.settings import CoreSettings
-from services.core.supervisor import SERVICE_MODULES
+from services.core.supervisor import OPT_IN_SERVICES, SERVICE_MODULES
 
 TACTEX = Path(sys.executable).with_name("tactex")
 
@@ -58,7 +58,7 @@ async def local_stack(workdir: Path, *, robot: str = "stack", services: list[str
                       startup_timeout_s: float = 120.0) -> AsyncIterator[Stack]:
     """Start `tactex up` in `workdir`; yields once every service holds its liveliness token."""
     workdir.mkdir(parents=True, exist_ok=True)
-    wanted = services or list(SERVICE_MODULES)
+    wanted = services or [s for s in SERVICE_MODULES if s not in OPT_IN_SERVICES]
     full_env = stack_env(workdir, robot, wanted, rig_mode, env or {})
     with (workdir / "up.out").open("w") as out:  # a file, not a pipe: an undrained pipe blocks the launcher
         up = subprocess.Popen([str(TACTEX), "up"], env=full_env, stdout=out, stderr=subprocess.STDOUT,

@@ -38,7 +38,12 @@ SERVICE_MODULES: dict[str, str] = {
     "orchestrator": "services.orchestrator",
     "safety": "services.safety",
     "gateway": "gateway",
+    "task_rig": "sim_rig.tasks",
+    "mulsa": "services.mulsa",
 }
+# Started only when named in TACTEX_UP_SERVICES: the MULSA task rig answers the same rig.arm.move as
+# `rig`, so a stack runs one or the other (MULSA: task_rig,sensors,arm,mulsa); mulsa loads one task's policy.
+OPT_IN_SERVICES = frozenset({"task_rig", "mulsa"})
 ROUTER_MODULE = "services.core.router_main"
 STABLE_AFTER_S = 30.0  # a child that ran this long starts its backoff afresh
 
@@ -46,7 +51,8 @@ STABLE_AFTER_S = 30.0  # a child that ran this long starts its backoff afresh
 class UpSettings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="TACTEX_UP_", extra="ignore")
 
-    services: EnvList = Field(default_factory=lambda: list(SERVICE_MODULES), description="default: all, in order")
+    services: EnvList = Field(default_factory=lambda: [s for s in SERVICE_MODULES if s not in OPT_IN_SERVICES],
+                              description="default: all but the opt-in ones, in order")
     router: str = Field(DEFAULT_ROUTER, description="endpoint the router listens on and services connect to")
     startup_timeout_s: float = Field(60.0, gt=0)
     backoff_initial_s: float = Field(0.5, gt=0)

@@ -37,6 +37,8 @@ PAD_SOLREF = (-20000.0, -200.0)
 GEL_SHEAR_MODULUS_MPA = 0.43 / 3.0  # G = E / (2 (1 + ν)) for the incompressible gel (ν = 0.5)
 GEL_THICKNESS_MM = 3.0
 MOVE_FRACTION = 0.3  # share of a control step over which the arm makes the commanded move
+# The side grasp's hand axes in the world (columns: hand x, y, z): approaching along +y, fingers along x.
+SIDE_GRASP = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
 
 
 @dataclass(frozen=True)
@@ -63,6 +65,7 @@ class Observation:
     pose: np.ndarray  # 6 float32: x, y, z (m), roll, pitch, yaw (rad) of the TCP
     shear_mm: np.ndarray  # 2 float32, gel shear of the left pad (x, y in mm)
     extra: dict[str, float] = field(default_factory=dict)
+    depth: dict[str, np.ndarray] = field(default_factory=dict)  # camera → H×W float32 m (free with the colour pass)
 
 
 @dataclass
@@ -166,6 +169,7 @@ class MulsaRig:
         self._pad_site = m.site(ARM_PREFIX + "left_pad").id
         self._pad_geom = m.geom(ARM_PREFIX + "left_pad").id
         self.held = m.body(held_body).id
+        self._arm_bodies = frozenset(i for i in range(m.nbody) if m.body(i).name.startswith(ARM_PREFIX))
         self._held_free = m.body_jntadr[self.held]
         self.substeps = max(1, round(1.0 / sensors.control_hz / m.opt.timestep))
         self.dt = self.substeps * m.opt.timestep
@@ -235,11 +239,21 @@ class MulsaRig:
 
     # --- sensors ------------------------------------------------------------------------------
     def render(self, camera: str) -> np.ndarray:
+        return self.render_rgbd(camera)[0]
+
+    def render_rgbd(self, camera: str) -> tuple[np.ndarray, np.ndarray]:
+        """Colour and metric depth from one render pass (no sensor noise: the MULSA streams are clean)."""
         cam = self._cameras.get(camera)
         if cam is None:
             h, w = self.sensors.image_hw
             cam = self._cameras[camera] = RgbdCamera(self.model, camera, w, h)
-        return cam.render(self.data)[0]
+        return cam.render(self.data)
+
+    def intrinsics(self, camera: str) -> tuple[float, float, float, float]:
+        """(fx, fy, cx, cy) in pixels of a rendered camera stream (square pixels, centred principal point)."""
+        h, w = self.sensors.image_hw
+        fy = h / 2 / math.tan(math.radians(float(self.model.camera(camera).fovy[0])) / 2)
+        return fy, fy, w / 2, h / 2
 
     def _scale_force_n(self) -> float:
         return abs(float(self.data.sensordata[self._scale_sensor + 2]))
@@ -284,15 +298,50 @@ class MulsaRig:
     def tcp_pose6(self) -> np.ndarray:
         return pose6(self.data.site_xpos[self._tcp], self.data.site_xmat[self._tcp].reshape(3, 3))
 
+    def tcp_pose(self) -> mink.SE3:
+        """Measured TCP pose (world = arm base frame)."""
+        rotation = mink.SO3.from_matrix(self.data.site_xmat[self._tcp].reshape(3, 3).copy())
+        return mink.SE3.from_rotation_and_translation(rotation, self.data.site_xpos[self._tcp].copy())
+
     def torques(self) -> np.ndarray:
         return self.data.qfrc_actuator[self._dadr].astype(np.float32)
+
+    def joint_state(self) -> tuple[list[str], np.ndarray, np.ndarray]:
+        """Arm joint names (unprefixed), positions (rad) and velocities (rad/s)."""
+        return self.info.joint_names(), self.data.qpos[self._qadr].copy(), self.data.qvel[self._dadr].copy()
+
+    def gripper_width_m(self) -> float:
+        return float(sum(self.data.qpos[adr] for adr in self._fingers))
+
+    def held_wrench(self) -> tuple[np.ndarray, np.ndarray]:
+        """Force (N) and torque about the TCP (N·m) that everything but the fingers exerts on the held
+        object, in the TCP frame: what a tared wrist force-torque sensor would read of the contacts (the
+        changing weight of a pour's bed is not in it; the joint torques carry that)."""
+        m, d = self.model, self.data
+        arm_bodies = self._arm_bodies
+        origin, rotation = d.site_xpos[self._tcp], d.site_xmat[self._tcp].reshape(3, 3)
+        force, torque = np.zeros(3), np.zeros(3)
+        for i in range(d.ncon):
+            c = d.contact[i]
+            b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])
+            if self.held not in (b1, b2) or b1 in arm_bodies or b2 in arm_bodies:
+                continue
+            mujoco.mj_contactForce(m, d, i, self._force6)
+            on_held = c.frame.reshape(3, 3).T @ self._force6[:3]  # acts on geom2
+            if b1 == self.held:
+                on_held = -on_held
+            force += on_held
+            torque += np.cross(c.pos - origin, on_held)
+        return rotation.T @ force, rotation.T @ torque
 
     def observe(self, shore00: float) -> Observation:
         audio = np.stack([mic.read(self.dt) for mic in self.mics]).astype(np.float32)
         tactile, shear = self.tactile(shore00)
-        return Observation(table=self.render(CAMERA_NAME), wrist=self.render(WRIST_CAMERA), tactile=tactile,
-                           audio=audio, scale_g=self.scale_grams(), torques=self.torques(), pose=self.tcp_pose6(),
-                           shear_mm=shear)
+        table, table_depth = self.render_rgbd(CAMERA_NAME)
+        wrist, wrist_depth = self.render_rgbd(WRIST_CAMERA)
+        return Observation(table=table, wrist=wrist, tactile=tactile, audio=audio, scale_g=self.scale_grams(),
+                           torques=self.torques(), pose=self.tcp_pose6(), shear_mm=shear,
+                           depth={CAMERA_NAME: table_depth, WRIST_CAMERA: wrist_depth})
 
     def close(self) -> None:
         for cam in self._cameras.values():
@@ -311,6 +360,5 @@ def tool_down_pose(position: np.ndarray, yaw: float = 0.0, tilt_about_y: float =
 def side_grasp_pose(position: np.ndarray, tilt_about_y: float = 0.0) -> mink.SE3:
     """TCP pose approaching along world +y with the fingers closing along world x (a cup held from its
     side, as for pouring), optionally turned about the approach axis (world y)."""
-    side = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])  # columns: hand x, y, z
-    rotation = Rotation.from_rotvec([0.0, tilt_about_y, 0.0]).as_matrix() @ side
+    rotation = Rotation.from_rotvec([0.0, tilt_about_y, 0.0]).as_matrix() @ SIDE_GRASP
     return mink.SE3.from_rotation_and_translation(mink.SO3.from_matrix(rotation), np.asarray(position, float))

@@ -112,11 +112,17 @@ class PackingTask:
         self.rig.add_microphone(materials, base_geoms, {n: 2 * 0.06 for n in base_geoms})  # base mic
 
     def step(self, label: int) -> StepResult:
+        """One action label: its delta applied to the commanded TCP (the dataset's action space)."""
         dx, dy, dz = packing_delta(label)
         target = self.rig.target
         assert target is not None, "reset() first"
-        moved = mink.SE3.from_rotation_and_translation(target.rotation(), target.translation() + [dx, dy, dz])
-        self.rig.command(moved)
+        return self.step_to(mink.SE3.from_rotation_and_translation(target.rotation(),
+                                                                   target.translation() + [dx, dy, dz]))
+
+    def step_to(self, target: mink.SE3) -> StepResult:
+        """One control step towards an absolute TCP target (the closed loop's path; `step` uses it too)."""
+        assert self.rig.target is not None, "reset() first"
+        self.rig.command(target)
         self.steps += 1
         obs = self.rig.observe(RIGID_SHORE00)
         self.success = self.peg_bottom_z() - self.floor_z <= self.config.success_tol_m

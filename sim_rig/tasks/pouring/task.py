@@ -23,6 +23,7 @@ import math
 from collections import deque
 from dataclasses import dataclass, field
 
+import mink
 import mujoco
 import numpy as np
 
@@ -32,6 +33,7 @@ from sim_rig.tasks.pouring.cups import FIXED_CUP, HELD_CUP, CupGeometry, add_cup
 from sim_rig.tasks.pouring.flow import BeadMaterial, HeldBed, flight
 from sim_rig.tasks.rig import (
     SCALE_TOP_M,
+    SIDE_GRASP,
     MulsaRig,
     Observation,
     SensorConfig,
@@ -44,6 +46,14 @@ TRAIN_START_GRAMS = ("60", "100")
 TEST_START_GRAMS = ("110", "120")
 GRASP_HEIGHT_M = 0.035  # TCP above the held cup's outer bottom
 RIGID_SHORE00 = 100.0
+TILT_SAME_RAD = 1e-9  # a target tilt this close to the commanded one is a hold (round-off of the rotation)
+
+
+def tilt_of(rotation: np.ndarray) -> float:
+    """The tilt about world +y of a side-grasp TCP rotation (inverse of `side_grasp_pose`'s tilt):
+    R = R_y(tilt) · R_side, so R · R_sideᵀ is R_y(tilt); other rotations are projected away."""
+    r_y = rotation @ SIDE_GRASP.T
+    return math.atan2(r_y[0, 2], r_y[2, 2])
 
 
 @dataclass(frozen=True)
@@ -189,14 +199,25 @@ class PouringTask:
                                                observe_every=2)
 
     def step(self, label: int) -> StepResult:
+        """One action label: δx on the commanded TCP, −δφ tips the cup further (the dataset's action space)."""
         dx, dphi = pouring_delta(label)
         target = self.rig.target
         assert target is not None, "reset() first"
-        if dphi > 0 and self.poured_g() > 0:
-            self.retracting = True
-        self.tilt_cmd -= dphi  # −δφ tips the cup further
         pos = target.translation() + np.array([dx, 0.0, 0.0])
-        self.rig.command(side_grasp_pose(pos, tilt_about_y=self.tilt_cmd))
+        return self.step_to(side_grasp_pose(pos, tilt_about_y=self.tilt_cmd - dphi))
+
+    def step_to(self, target: mink.SE3) -> StepResult:
+        """One control step towards an absolute TCP target (the closed loop's path; `step` uses it too).
+        The cup turns only about world y through the TCP: the target's rotation is read as that tilt
+        (`tilt_of`) and any other rotation in it is dropped."""
+        assert self.rig.target is not None, "reset() first"
+        tilt = tilt_of(target.rotation().as_matrix())
+        if abs(tilt - self.tilt_cmd) < TILT_SAME_RAD:
+            tilt = self.tilt_cmd  # a hold: keep the commanded tilt exact
+        if tilt < self.tilt_cmd and self.poured_g() > 0:  # turning back (+δφ: the tilt falls) after a pour
+            self.retracting = True
+        self.tilt_cmd = tilt
+        self.rig.command(side_grasp_pose(target.translation(), tilt_about_y=tilt))
         self.steps += 1
         self._pour(self.rig.dt)
         obs = self._observe()

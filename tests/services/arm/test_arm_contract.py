@@ -113,6 +113,7 @@ async def test_moves_refusals_queue_stop_and_estop(bus: Bus, node: Node) -> None
     assert (await command(node, Home())).ok
 
 
+@pytest.mark.timeout(360)  # three simulated presses plus the tactile model's start: slow on a busy 2-core box
 async def test_probe_soft_and_hard_cubes_and_no_contact(bus: Bus, node: Node) -> None:
     await start(bus, node, "reference_cubes", touch=True)
     await node.call(RIG_SCENE_LOAD, SceneLoad(text=SCENE))

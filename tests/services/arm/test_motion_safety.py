@@ -86,3 +86,24 @@ async def test_targets_outside_the_box_and_oversized_deltas_are_refused() -> Non
         motion.delta_target(DeltaStep(dx_m=0.5))
     target = motion.delta_target(DeltaStep(dx_m=0.01, dz_m=-0.01))
     assert (target.position.x, target.position.z) == pytest.approx((0.31, 0.29))
+
+
+class LaggingDriver(SlowDriver):
+    """Reaches every target short by 0.4 mm in z, like an arm pressed against a contact."""
+
+    async def move(self, target: Pose, speed_mps: float, *, tool_down: bool = False) -> Pose:
+        p = target.position
+        reached = Pose(position=Vector3(x=p.x, y=p.y, z=p.z + 0.0004), orientation=target.orientation)
+        self._got_state(self.latest.model_copy(update={"tcp": reached}))
+        return reached
+
+
+async def test_delta_steps_add_up_on_the_setpoint_not_the_lagging_tcp() -> None:
+    driver = LaggingDriver()
+    motion = Motion(driver, ArmSettings(), ForceGuard(FakeWrenches()))  # type: ignore[arg-type]
+    for _ in range(3):
+        await motion.delta_step(DeltaStep(dz_m=-0.001))
+    assert motion.setpoint is not None and motion.setpoint.position.z == pytest.approx(0.297)
+    assert driver.latest.tcp.position.z == pytest.approx(0.2974)
+    await motion.home()  # any other motion ends the stream: the next step starts from the measured TCP
+    assert motion.delta_target(DeltaStep(dz_m=-0.001)).position.z == pytest.approx(0.2964)

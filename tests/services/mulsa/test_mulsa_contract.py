@@ -1,0 +1,99 @@
+"""The policy service over real Zenoh, closed loop through the task rig, sensors and arm services:
+start, one action per control tick, the step limit, stop, e-stop, and its typed refusals.
+
+The policy is a tiny untrained one (the contract is about topics and replies, not skill): it is built
+and saved here with the real checkpoint code, so the service loads it exactly as a trained one."""
+
+from __future__ import annotations
+
+import asyncio
+from pathlib import Path
+
+import pytest
+import torch
+
+from schemas.arm import EStop
+from schemas.mulsa import PolicyStart, PolicyStatus, PolicyStep, PolicyStop, TaskReset, TaskState
+from schemas.topics import (
+    ARM_ESTOP,
+    ARM_STATE,
+    MULSA_START,
+    MULSA_STOP,
+)
+from services.core import BadRequest, Conflict, Node
+from services.mulsa.evaluation import ARM_ENV, Harness
+from services.mulsa.policy.checkpoints import save_checkpoint
+from services.mulsa.policy.model import MulsaPolicy
+from services.mulsa.policy.registry import make_config
+from tests.conftest import Bus, wait_alive
+
+pytestmark = [pytest.mark.slow, pytest.mark.timeout(400)]
+
+
+def tiny_policy(folder: Path) -> Path:
+    torch.manual_seed(0)
+    model = MulsaPolicy(make_config("mulsa", "packing", "cpu", resize=(24, 32), crop=(20, 28), hidden=64))
+    save_checkpoint(folder, model, seed=0, command="tests: untrained", metrics={})
+    return folder
+
+
+async def status_where(statuses, predicate, timeout: float = 60.0) -> PolicyStatus:  # noqa: ANN001
+    async def first() -> PolicyStatus:
+        while True:
+            status = await statuses.recv()
+            if predicate(status):
+                return status
+    return await asyncio.wait_for(first(), timeout)
+
+
+async def test_closed_loop_start_steps_stop_and_estop(bus: Bus, node: Node, tmp_path: Path) -> None:
+    model_dir = tiny_policy(tmp_path / "policy")
+    bus.spawn("-m", "sim_rig.tasks", env={"TACTEX_TASK_RIG_TASK": "packing"})
+    await wait_alive(node, "task_rig", timeout=60)
+    bus.spawn("-m", "services.sensors", env={"TACTEX_SENSORS_MIC": "base"})
+    arm_states = node.subscribe(ARM_STATE, arm="main")
+    bus.spawn("-m", "services.arm", env=ARM_ENV)
+    bus.spawn("-m", "services.mulsa", env={"TACTEX_MULSA_MODEL_DIR": str(model_dir)})
+    await wait_alive(node, "arm", timeout=60)
+    await asyncio.wait_for(arm_states.recv(), 30)
+    await wait_alive(node, "mulsa", timeout=90)
+    harness = Harness(node)  # holds the subscriptions to steps, statuses and rig states
+    steps, statuses, states = harness.steps, harness.statuses, harness.states
+    await harness.settle()
+    await harness.reset(TaskReset(variant="back_flat", seed=3))
+
+    with pytest.raises(BadRequest, match="packing, not pouring"):
+        await node.call(MULSA_START, PolicyStart(episode="wrong", task="pouring"))
+
+    # the step limit: exactly 4 decisions, each followed by one rig control step
+    started = await node.call(MULSA_START, PolicyStart(episode="four", task="packing", max_steps=4))
+    assert started.state == "running" and started.model_id.startswith("mulsa-packing-cpu-")
+    with pytest.raises(Conflict, match="running"):
+        await node.call(MULSA_START, PolicyStart(episode="again", task="packing"))
+    ended = await status_where(statuses, lambda s: s.episode == "four" and s.state != "running")
+    assert (ended.state, ended.reason, ended.steps) == ("stopped", "timeout", 4)
+    decisions: list[PolicyStep] = [await asyncio.wait_for(steps.recv(), 5) for _ in range(4)]
+    assert [d.step for d in decisions] == [0, 1, 2, 3]
+    assert all(0 <= d.label < 27 and len(d.delta) == 3 and abs(sum(d.probabilities) - 1) < 1e-4 for d in decisions)
+    assert all(set(d.attention) == {"table", "audio", "tactile"} and abs(sum(d.attention.values()) - 1) < 1e-4
+               for d in decisions)
+    # one observation per tick: successive decisions are one control period (0.1 s sim) apart
+    gaps = [b.stamp.t - a.stamp.t for a, b in zip(decisions, decisions[1:], strict=False)]
+    assert gaps == pytest.approx([0.1] * 3, abs=1e-6)
+    rig_steps: list[TaskState] = []
+    while (state := states.try_recv()) is not None:
+        rig_steps.append(state)
+    assert [s.step for s in rig_steps][-4:] == [1, 2, 3, 4]
+
+    # stop by request
+    await node.call(MULSA_START, PolicyStart(episode="stopped", task="packing", max_steps=1000))
+    await asyncio.wait_for(steps.recv(), 30)
+    stopped = await node.call(MULSA_STOP, PolicyStop(reason="operator"))
+    assert (stopped.state, stopped.reason) == ("stopped", "stopped")
+
+    # e-stop
+    await node.call(MULSA_START, PolicyStart(episode="estop", task="packing", max_steps=1000))
+    await asyncio.wait_for(steps.recv(), 30)
+    node.publisher(ARM_ESTOP, arm="main").put(EStop(reason="test e-stop"))
+    halted = await status_where(statuses, lambda s: s.episode == "estop" and s.state != "running")
+    assert (halted.state, halted.reason, halted.message) == ("stopped", "estop", "test e-stop")
