@@ -84,13 +84,25 @@ def per_object(models: dict) -> str:
     return "\n".join(lines)
 
 
+def _run_note(run: dict | None) -> str:
+    """"; trained on 400 train-split presses, 3 epochs (best 3), 64 px, 2 frames, batch 16, lr 5e-04/1e-03,
+    bf16, 6.9 min" (entries written before runs were recorded have none)."""
+    if not run:
+        return ""
+    presses = "" if run.get("train_presses") is None else f" {run['train_presses']} train-split presses,"
+    return (f"; trained on{presses} {run['epochs']} epochs (best {run.get('best_epoch')}), {run['input_size']} px,"
+            f" {run['frames']} frames, batch {run['batch_size']}, lr {run['lr_body']:.0e}/{run['lr_head']:.0e}"
+            + (", bf16" if run.get("bf16") else "") + (f", {run['train_seconds'] / 60:.1f} min"
+                                                        if run.get("train_seconds") else ""))
+
+
 def training_data(models: dict) -> str:
     lines = []
     for model_id, entry in sorted(models.items()):
         for stage, data in entry.get("training_data", {}).items():
             partial = " (a snapshot taken while generation was running)" if data.get("partial") else ""
             lines.append(f"- {model_id} {stage} data: {data.get('name')} {data.get('generator_version')}, "
-                         f"{data.get('presses')} presses{partial}")
+                         f"{data.get('presses')} presses{partial}{_run_note(data.get('run'))}")
     return "\n".join(["### Training data", "", *lines, ""]) if lines else ""
 
 

@@ -19,20 +19,31 @@ def _has_data(root: Path) -> bool:
 def evaluate_model(model: Path, pretrained: Path, data: dict[str, Path], loo_epochs: int | None = None,
                    fired_only: bool = False, plots: bool = True) -> dict:
     """Run the requested stages ("pretrain", "loo", "unseen", "fruit" → dataset folder); skipped stages
-    (no data, no pretrained checkpoint) are listed in the entry's `skipped`."""
+    (no data, no pretrained checkpoint, no fine-tuned model) are listed in the entry's `skipped`.
+
+    A pretrained-only checkpoint (card stage "pretrain") is its own pretrained checkpoint: the stages
+    that use the pretrained weights (pretrain test, LOO, unseen shapes) run; the fine-tuned-model ones
+    (fruit, unseen shapes after fine-tuning) are skipped."""
     card = read_card(model)
+    pretrained_only = card["config"]["stage"] == "pretrain"
+    pretrained = model if pretrained_only else pretrained
     models = report.load_models()
     entry = models.get(card["model_id"], {})
     entry.update({"arch": card["arch"], "scale": report.scale_label(card), "config": card["config"],
                   "command": reports_command()})
     stages, skipped = entry.setdefault("stages", {}), []
-    if (Path(pretrained) / "card.json").is_file():
-        entry["training_data"] = {"pretrain": read_card(pretrained)["data"], "finetune": card["data"]}
-    results: dict[str, evaluation.StageResult] = {}
     have_pretrained = (Path(pretrained) / "card.json").is_file()
+    if have_pretrained:
+        entry["training_data"] = {"pretrain": training_run(read_card(pretrained))}
+        if not pretrained_only:
+            entry["training_data"]["finetune"] = training_run(card)
+    results: dict[str, evaluation.StageResult] = {}
     for stage, root in data.items():
-        if not _has_data(root) or (stage != "fruit" and not have_pretrained):
-            missing = f"no dataset at {root}" if not _has_data(root) else f"no pretrained checkpoint at {pretrained}"
+        missing = (f"no dataset at {root}" if not _has_data(root)
+                   else f"no pretrained checkpoint at {pretrained}" if stage != "fruit" and not have_pretrained
+                   else f"{model} is a pretrained-only checkpoint (Table 3 uses the fine-tuned model)"
+                   if stage == "fruit" and pretrained_only else None)
+        if missing is not None:
             skipped.append(f"{stage}: {missing}")
             continue
         if stage == "pretrain":
@@ -41,7 +52,8 @@ def evaluate_model(model: Path, pretrained: Path, data: dict[str, Path], loo_epo
             results["finetune_loo"] = evaluation.loo(pretrained, root, loo_epochs)
         elif stage == "unseen":
             results["unseen_shapes"] = evaluation.on_split(pretrained, root, None)
-            stages["unseen_shapes_finetuned"] = evaluation.on_split(model, root, None).figures
+            if not pretrained_only:
+                stages["unseen_shapes_finetuned"] = evaluation.on_split(model, root, None).figures
         elif stage == "fruit":
             entry["fruit"] = evaluation.fruit(model, root, fired_only)
     for key, result in results.items():
@@ -55,6 +67,18 @@ def evaluate_model(model: Path, pretrained: Path, data: dict[str, Path], loo_epo
     report.write(models, notes=NOTES)
     record_in_card(model, entry)
     return entry
+
+
+def training_run(card: dict) -> dict:
+    """The dataset a checkpoint was trained on plus how much of it and how long (so reduced-scale rows
+    say what they were trained with)."""
+    config = card["config"]
+    return card["data"] | {"run": {"stage": config["stage"], "train_presses": card.get("train_presses"),
+                                   "epochs": config["epochs"], "best_epoch": card.get("best_epoch"),
+                                   "input_size": config["input_size"], "frames": config["frames"],
+                                   "batch_size": config["batch_size"], "lr_body": config["lr_body"],
+                                   "lr_head": config["lr_head"], "bf16": config["bf16"],
+                                   "train_seconds": card.get("train_seconds")}}
 
 
 def record_in_card(model: Path, entry: dict) -> None:
@@ -79,4 +103,5 @@ one, pooled over the 7 folds; *unseen shapes* = the pretrained checkpoint on har
 sensor setup A as pretraining). Fruit: one-sided Mann–Whitney U (= Wilcoxon rank-sum) that the less ripe
 stage predicts harder, U of the harder stage, p Holm-adjusted within banana and avocado. Scale "CPU default"
 is the shipped model; "reduced scale, CPU" marks paper architectures run smaller than the paper
-(input size, epochs, data)."""
+(input size, epochs, data): their settings are under *Training data*, and a pretrained-only
+checkpoint (no fine-tuning run) has no fruit test and LOO only where it was run."""
