@@ -18,11 +18,16 @@ def format_table(rows: list[tuple[str, ...]]) -> str:
     return "\n".join(lines)
 
 
+def command_line() -> str:
+    """How this process was started, as a user would type it."""
+    program = Path(sys.argv[0]).name
+    return " ".join(["tactex", *sys.argv[1:]] if program == "tactex" else ["python", *sys.orig_argv[1:]])
+
+
 def save(name: str, rows: list[tuple[str, ...]], figures: dict, notes: str = "") -> None:
     """Write `docs/results/<name>.md` (table, command, machine) and `<name>.json` (the figures)."""
     RESULTS_DIR.mkdir(parents=True, exist_ok=True)
-    program = Path(sys.argv[0]).name
-    command = " ".join(["tactex", *sys.argv[1:]] if program == "tactex" else ["python", *sys.orig_argv[1:]])
+    command = command_line()
     header, body = rows[0], rows[1:]
     table = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     table += ["| " + " | ".join(cell.replace("|", "\\|") for cell in row) + " |" for row in body]

@@ -252,7 +252,7 @@ def attention_plot(results_: list[EpisodeResult], path: Path, title: str) -> Pat
 def write_report(task: str, model: str, results_: list[EpisodeResult], episodes_dir: Path) -> dict[str, Any]:
     """Merge this model's figures into mulsa.json, rewrite the task's table, plot its attention, keep the
     per-episode records (JSON lines) under `episodes_dir`."""
-    figures = summary(results_, task)
+    figures = {**summary(results_, task), "command": results.command_line()}
     json_path = results.RESULTS_DIR / RESULTS_JSON
     data = merge_results(json_path, task, model, figures)
     rows = table_rows(task, data[task])
@@ -260,10 +260,10 @@ def write_report(task: str, model: str, results_: list[EpisodeResult], episodes_
              f"evaluation seeds {SEED_BASE}+i; " + ("success = peg seated within the step limit." if task == "packing"
              else "pour error = |poured − 40 g| when the pour ends; fixed cup shifted 5–10 mm.")
              + " Run one `tactex eval mulsa` per model; rows accumulate. Per-episode records: "
-             f"`{episodes_dir}`.")
+             f"`{episodes_dir}`.\n\nPer model:\n" + "\n".join(f"- {name}: `{f.get('command', '?')}`"
+                                                  for name, f in data[task].items()))
     results.save(f"mulsa_{task}", rows, {"models": data[task]}, notes)
-    command = json.loads((results.RESULTS_DIR / f"mulsa_{task}.json").read_text())["command"]
-    json_path.write_text(json.dumps({"command": command, **data}, indent=2) + "\n")  # after save: not clobbered
+    json_path.write_text(json.dumps({"command": figures["command"], **data}, indent=2) + "\n")
     attention_plot(results_, results.RESULTS_DIR / f"mulsa_{task}_{model}_attention.png",
                    f"{model} on {task}: attention per modality")
     episodes_dir.mkdir(parents=True, exist_ok=True)

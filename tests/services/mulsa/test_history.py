@@ -51,3 +51,4 @@ def test_history_rebuilds_every_dataset_sample(tmp_path, mic: int) -> None:  # n
         # the policy's microphone matches to float precision; the other row is never read and stays zero
         np.testing.assert_allclose(got["audio"][mic], expected["audio"][mic], atol=2e-6, err_msg=f"audio at {t}")
         assert not got["audio"][1 - mic].any()
+
