@@ -74,3 +74,11 @@ def pose(x: float, y: float, z: float, q: Quat = (1.0, 0.0, 0.0, 0.0)) -> Pose:
 def distance(a: Pose, b: Pose) -> float:
     pa, pb = a.position, b.position
     return math.dist((pa.x, pa.y, pa.z), (pb.x, pb.y, pb.z))
+
+
+def angle_between(a: Pose, b: Pose) -> float:
+    """Rotation angle (rad) between two poses' orientations."""
+    qa, qb = as_tuple(a.orientation), as_tuple(b.orientation)
+    dot = abs(sum(x * y for x, y in zip(qa, qb, strict=True))) / math.sqrt(
+        sum(x * x for x in qa) * sum(y * y for y in qb))
+    return 2 * math.acos(min(dot, 1.0))

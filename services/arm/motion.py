@@ -8,7 +8,7 @@ import contextlib
 from schemas.arm import DeltaStep, MoveTo
 from schemas.base import Pose, Vector3
 from services.arm.backends.base import ArmDriver
-from services.arm.geometry import as_quaternion, as_tuple, axis_angle, distance, qmul
+from services.arm.geometry import angle_between, as_quaternion, as_tuple, axis_angle, distance, qmul
 from services.arm.safety import ForceGuard, ForceLimitExceeded, check_workspace, clip_speed
 from services.arm.settings import ArmSettings
 from services.core import BadRequest, ServiceUnavailable
@@ -71,7 +71,8 @@ class Motion:
             if abs(getattr(step, name)) > limit_rad:
                 raise BadRequest(f"{name} = {getattr(step, name):g} rad exceeds the delta limit {limit_rad:g} rad")
         now = self.tcp()
-        if self.setpoint is not None and distance(self.setpoint, now) <= self.settings.delta_track_m:
+        if (self.setpoint is not None and distance(self.setpoint, now) <= self.settings.delta_track_m
+                and angle_between(self.setpoint, now) <= self.settings.delta_track_rad):
             now = self.setpoint
         p = now.position
         q = qmul(axis_angle((0.0, 0.0, 1.0), step.dyaw_rad),

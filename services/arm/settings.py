@@ -39,6 +39,8 @@ class ArmSettings(BaseSettings):
                                                   "task rig's side grasp pours about tool -z)")
     delta_track_m: float = Field(0.005, gt=0, description="a delta step continues from the previous step's "
                                  "target while the TCP is this close to it, else from the measured TCP")
+    delta_track_rad: float = Field(0.05, gt=0, description="… and while its orientation is this close (a robot "
+                                   "reset or moved by hand between steps starts a new stream)")
 
     # Probe geometry: the target is the object's 3-D centroid, the median of its *visible* surface, which lies
     # below the top. The stepped search starts 30 mm above it; on a taller object the guarded descent before it

@@ -7,7 +7,7 @@ import asyncio
 import pytest
 
 from schemas.arm import ArmState, DeltaStep, JointState, MoveTo
-from schemas.base import Pose, Stamp, Vector3
+from schemas.base import Pose, Quaternion, Stamp, Vector3
 from schemas.sensors import Wrench
 from services.arm.backends.base import ArmDriver
 from services.arm.motion import Motion
@@ -107,3 +107,15 @@ async def test_delta_steps_add_up_on_the_setpoint_not_the_lagging_tcp() -> None:
     assert driver.latest.tcp.position.z == pytest.approx(0.2974)
     await motion.home()  # any other motion ends the stream: the next step starts from the measured TCP
     assert motion.delta_target(DeltaStep(dz_m=-0.001)).position.z == pytest.approx(0.2964)
+
+
+async def test_a_setpoint_far_in_orientation_starts_a_new_delta_stream() -> None:
+    driver = LaggingDriver()
+    motion = Motion(driver, ArmSettings(), ForceGuard(FakeWrenches()))  # type: ignore[arg-type]
+    await motion.delta_step(DeltaStep(drot_rad=0.05))
+    assert motion.setpoint is not None
+    # the arm was reset elsewhere: same place, 14° turned — the next step starts from the measured TCP
+    turned = Pose(position=driver.latest.tcp.position, orientation=Quaternion(w=0.9925, x=0.0, y=0.0, z=0.1219))
+    driver._got_state(driver.latest.model_copy(update={"tcp": turned}))
+    target = motion.delta_target(DeltaStep(dz_m=-0.001))
+    assert (target.orientation.w, target.orientation.z) == pytest.approx((0.9925, 0.1219), abs=1e-4)
