@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import asyncio
 import json
+import logging
 import statistics
 import time
 from dataclasses import asdict, dataclass, field
@@ -30,11 +31,12 @@ from schemas.topics import (
     RIG_TASK_RESET,
     RIG_TASK_STATE,
 )
-from services.core import Node
+from services.core import Node, ServiceError
 from services.core import reports as results
 from services.core.stack import local_stack
 from services.mulsa.policy.checkpoints import load_card
 
+log = logging.getLogger(__name__)
 PACKING_BASES = ("hard_slanted", "soft_slanted", "back_flat", "left_flat")
 POURING_TEST_GRAMS = ("60", "110", "120")  # the paper's table: 60 g in distribution, 110 / 120 g out
 CUP_SHIFT_M = (0.005, 0.010)  # test-time shift of the fixed cup (MULSA §4.2)
@@ -131,7 +133,10 @@ class Harness:
                 stop = status.reason if status.reason != "error" else f"error: {status.message}"
                 break
             await asyncio.sleep(0.02)
-        await self.node.call(MULSA_STOP, PolicyStop(reason=stop))
+        try:
+            await self.node.call(MULSA_STOP, PolicyStop(reason=stop))
+        except ServiceError as exc:  # the episode's figures stand; the next start reports a stuck policy
+            log.warning("mulsa.stop failed: %s", exc.message)
         wall = time.perf_counter() - started
         await asyncio.sleep(0.2)  # the last state and step messages still in flight
         while (state := self.states.try_recv()) is not None:

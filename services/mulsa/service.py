@@ -12,7 +12,6 @@ mulsa` reading the rig's truth) stops it.
 from __future__ import annotations
 
 import asyncio
-import contextlib
 import logging
 import time
 from typing import Any
@@ -32,6 +31,7 @@ from services.mulsa.settings import MulsaSettings
 from services.mulsa.streams import SensorStreams
 
 log = logging.getLogger(__name__)
+STOP_WAIT_S = 2.0
 
 
 def arm_step(task: str, delta: tuple[float, ...]) -> DeltaStep:
@@ -85,8 +85,10 @@ class EpisodeRunner:
         if task is None or task.done():
             return
         task.cancel()
-        with contextlib.suppress(asyncio.CancelledError):
-            await task
+        # A stop answers promptly even if the tick it interrupts is slow to unwind (a busy CPU).
+        await asyncio.wait({task}, timeout=STOP_WAIT_S)
+        if not task.done():
+            log.warning("episode task still unwinding after stop", extra={"episode": self.status.episode})
         self._set(state="stopped", reason=reason, message=message)
 
     async def _run(self, request: PolicyStart) -> None:
