@@ -115,6 +115,9 @@ class Scene(_Model):
         "ufactory_850", description="mounted at the base-frame origin on the table; None: no arm")
     arm_tool: Literal["gelsight", "charuco"] = Field(
         "gelsight", description="what the uFactory carries: the GelSight, or the calibration board")
+    gelsight_setup: Literal["A", "B"] = Field(
+        "B", description="the GelSight build (sim_rig.tactile.config.SETUPS): B, the sensor the shipped hardness"
+                         " model is fine-tuned for; A, the pretraining datasets' sensor")
     objects: list[SceneObject] = Field(default_factory=list)
 
     def resolve(self) -> Scene:

@@ -17,6 +17,7 @@ from sim_rig.devices import ARM_PREFIX, GEL_PAD_GEOM, ArmDevice, AudioDevice, Ta
 from sim_rig.objects.builder import add_object
 from sim_rig.robots import load_spec
 from sim_rig.scene import CameraSpec, ScaleSpec, Scene
+from sim_rig.tactile.config import SETUPS
 
 TABLE_HEIGHT_M = 0.75
 TABLE_HALF = (0.55, 0.60, 0.02)  # x, y, thickness (half sizes)
@@ -78,13 +79,46 @@ def build_spec(scene: Scene) -> mujoco.MjSpec:
         _add_arm(spec, scene.arm, scene.arm_tool)
     for obj in scene.objects:
         add_object(spec, obj)
+    if scene.arm == "ufactory_850" and scene.arm_tool == "gelsight":
+        _add_pad_pairs(spec, [obj.name for obj in scene.objects])
     return spec
 
 
 SCALE_HALF_HEIGHT_M = 0.008
-# Gel pad against objects: soft enough that the pad sinks into what it presses (gel plus object give,
-# ~5 N at 2 mm, as Hertz gives for a GelSight on fruit) — the tactile image is made from that overlap.
-PAD_SOLREF = (-2500.0, -60.0)
+# Gel pad contact. The tactile image is made from the pad's overlap with what it presses, so each
+# 0.25 mm probe step must become ~0.25 mm more overlap (as in the hardness datasets' gap maps) at the few
+# newtons a GelSight press takes: the contact must be much softer than the arm's ~13 N/mm. MuJoCo's soft
+# contact is in acceleration units, so one time constant would make a 20 g strawberry push back ten times
+# less than a 400 g mango. The pad therefore collides only through explicit pairs, one per object geom
+# (time constant from the object's mass, for about PAD_N_PER_MM) and one with the table.
+PAD_N_PER_MM = 1.5
+PAD_TIMECONST_REF = (0.15, 0.35)  # (s, kg): measured to give about PAD_N_PER_MM on a 350 g mango
+PAD_TABLE_TIMECONST_S = 0.03
+PAD_MIN_TIMECONST_S = 0.004  # ≥ 2 physics steps, or the contact is unstable
+PAD_FRICTION = (1.2, 1.2, 0.005, 0.0001, 0.0001)
+PAD_SOLIMP = (0.9, 0.95, 0.002, 0.5, 2.0)
+
+
+def pad_timeconst(mass_kg: float) -> float:
+    """The pad pair's time constant for a free object of this mass (stiffness ∝ mass / timeconst²)."""
+    timeconst, reference_kg = PAD_TIMECONST_REF
+    return max(PAD_MIN_TIMECONST_S, timeconst * math.sqrt(mass_kg / reference_kg))
+
+
+def _add_pad_pairs(spec: mujoco.MjSpec, objects: list[str]) -> None:
+    pad = spec.geom(ARM_PREFIX + GEL_PAD_GEOM)
+    pad.contype, pad.conaffinity = 0, 0  # no dynamic contacts: the pairs below are the pad's only ones
+    for name, other in [("table", "table"), *((o, f"{o}_geom") for o in objects)]:
+        spec.add_pair(name=f"pad_{name}", geomname1=pad.name, geomname2=other, condim=4,
+                      friction=list(PAD_FRICTION), solimp=list(PAD_SOLIMP), solref=[PAD_TABLE_TIMECONST_S, 1.0])
+
+
+def _tune_pad_pairs(model: mujoco.MjModel) -> None:
+    """Set each object pair's time constant from the mass the compiled model gives the object."""
+    for i in range(model.npair):
+        other = model.pair_geom2[i]
+        if model.geom(other).name != "table":
+            model.pair_solref[i] = [pad_timeconst(float(model.body_mass[model.geom_bodyid[other]])), 1.0]
 
 
 def _add_arm(spec: mujoco.MjSpec, name: str, tool: str) -> None:
@@ -92,10 +126,6 @@ def _add_arm(spec: mujoco.MjSpec, name: str, tool: str) -> None:
     arm = load_spec(name, "charuco" if tool == "charuco" and name == "ufactory_850" else None)
     arm.compile()  # settles an edited spec's keyframes, so attaching namespaces them correctly
     spec.attach(arm, prefix=ARM_PREFIX, frame=frame)
-    if name == "ufactory_850" and tool == "gelsight":
-        pad = spec.geom(ARM_PREFIX + GEL_PAD_GEOM)
-        pad.solref = list(PAD_SOLREF)
-        pad.priority = 1  # the pad's contact parameters win over the object's
 
 
 def _add_scale(spec: mujoco.MjSpec, scale: ScaleSpec) -> None:
@@ -131,6 +161,7 @@ class World:
         self.scene = scene.resolve()
         self.spec = build_spec(self.scene)
         self.model = self.spec.compile()
+        _tune_pad_pairs(self.model)
         self.data = mujoco.MjData(self.model)
         self.arm: ArmDevice | None = None
         self.tactile: TactileDevice | None = None
@@ -143,7 +174,8 @@ class World:
             self.arm = ArmDevice(self.model, self.data, self.scene.arm)
             if self.scene.arm == "ufactory_850" and self.scene.arm_tool == "gelsight":
                 hardness = {o.name: float(o.shore00) for o in self.scene.objects}
-                self.tactile = TactileDevice(self.model, self.data, hardness, seed=self.scene.seed)
+                self.tactile = TactileDevice(self.model, self.data, hardness, SETUPS[self.scene.gelsight_setup](),
+                                             seed=self.scene.seed)
                 self.audio = AudioDevice(self.model, hardness, seed=self.scene.seed)
         mujoco.mj_forward(self.model, self.data)
         self._camera: RgbdCamera | None = None

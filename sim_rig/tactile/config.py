@@ -6,6 +6,8 @@ different sensor (softer gel, other lighting, smaller darker markers, more noise
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from pydantic import BaseModel, ConfigDict, Field
 
 RGB = tuple[float, float, float]
@@ -139,3 +141,8 @@ def setup_b() -> GelSightConfig:
         noise_sigma=(2.0, 1.8, 2.4),
         noise_channel_correlation=0.4,
     )
+
+
+# The two sensor builds by name: A for the pretraining datasets, B the arm's own sensor (fine-tuning
+# data, fruit, and the rig's live GelSight), as TactEx pretrained on another lab's sensor.
+SETUPS: dict[str, Callable[[], GelSightConfig]] = {"A": default_config, "B": setup_b}

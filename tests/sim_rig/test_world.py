@@ -97,3 +97,40 @@ def test_camera_truth_projects_objects_onto_their_pixels() -> None:
         # The object's centre lies inside it: the surface seen at that pixel is nearer than the centre.
         seen = depth[int(round(v)), int(round(u))]
         assert 0 < p[2] - seen < 0.05, truth.name
+
+
+def _pad_force_n(world: World) -> float:
+    import mujoco
+
+    from sim_rig.devices import ARM_PREFIX, GEL_PAD_GEOM
+
+    pad, total, buf = world.model.geom(ARM_PREFIX + GEL_PAD_GEOM).id, 0.0, np.zeros(6)
+    for i in range(world.data.ncon):
+        if pad in (world.data.contact[i].geom1, world.data.contact[i].geom2):
+            mujoco.mj_contactForce(world.model, world.data, i, buf)
+            total += buf[0]
+    return total
+
+
+@pytest.mark.parametrize("kind", ["lime", "mango"])  # 60 g and 350 g
+def test_the_pad_sinks_in_as_commanded_at_a_few_newtons(kind: str) -> None:
+    """The tactile image is made from the pad's overlap, so a 2 mm deeper command must give nearly 2 mm
+    more overlap, at GelSight-press forces, whatever the object weighs."""
+    from sim_rig.control.cartesian import tool_down
+    from sim_rig.press import top_of
+
+    world = World(Scene(seed=1, objects=[SceneObject(kind=kind, ripeness="unripe", x=-0.10, y=-0.45)]))
+    world.settle(0.3)
+    top = top_of(world, world.scene.objects[0].name)
+    overlap, force = [], []
+    for depth_mm in (1.0, 3.0):
+        world.arm.controller.move_to(tool_down(top - [0, 0, depth_mm / 1000]))
+        while not world.arm.controller.done:
+            world.step(0.04)
+        world.step(0.5)
+        gap = world.tactile.gap_mm()
+        assert np.isfinite(gap).any(), "the pad does not touch"
+        overlap.append(-float(np.nanmin(gap)))
+        force.append(_pad_force_n(world))
+    assert overlap[1] - overlap[0] > 1.4, overlap  # ≥ 70 %: the arm takes up the rest
+    assert 0.5 < force[1] < 8.0, force

@@ -16,14 +16,15 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 
 from services.tactile.datasets.collect import SEARCH_STEP_MM, Rule, collect
-from sim_rig.tactile.config import GelSightConfig, default_config, setup_b
+from sim_rig.tactile.config import SETUPS, GelSightConfig, default_config, setup_b
 from sim_rig.tactile.gelsight import GelSightSim
 from sim_rig.tactile.shapes import Box, Cylinder, Ellipsoid, Shape, Sphere
 
 if TYPE_CHECKING:
     from sim_rig.scene import SceneObject
 
-GENERATOR_VERSION = "1.1.0"  # 1.1: arm presses aim above the centre of mass (sim_rig.press.top_of)
+GENERATOR_VERSION = "1.2.0"  # 1.1: arm presses aim above the centre of mass (sim_rig.press.top_of);
+# 1.2: the gel pad contact yields (sim_rig.world.PAD_SOLREF), so arm presses deepen as commanded
 Split = Literal["train", "val", "test"]
 
 
@@ -68,7 +69,7 @@ class Generator:
     render: Callable[[PressSpec], Rendered]
 
     def config(self) -> GelSightConfig:
-        return default_config() if self.setup == "A" else setup_b()
+        return SETUPS[self.setup]()
 
     def plan(self, index: int, seed: int) -> PressSpec:
         press_seed = press_seed_of(seed, self.name, index)
@@ -224,16 +225,13 @@ def _fruit_plan(index: int, rng: np.random.Generator) -> dict[str, Any]:
 
 def _fruit_render(spec: PressSpec) -> Rendered:
     from services.tactile.metrics import detect_markers, is_contact, marker_displacement, ssim_volume
-    from sim_rig.devices import TactileDevice
     from sim_rig.press import press
     from sim_rig.scene import Scene
     from sim_rig.world import World
 
     obj = _fruit_scene_object(spec.params, spec.kind, spec.ripeness or "")
-    world = World(Scene(name=f"fruit-{spec.id}", seed=spec.params["scene_seed"], objects=[obj]))
     # fruit is pressed with the fine-tuning sensor (setup B), as TactEx pressed fruit with its own sensor
-    world.tactile = TactileDevice(world.model, world.data, {world.scene.objects[0].name: spec.shore00},
-                                  config=setup_b(), seed=spec.params["scene_seed"])
+    world = World(Scene(name=f"fruit-{spec.id}", seed=spec.params["scene_seed"], objects=[obj], gelsight_setup="B"))
     try:
         world.settle(0.3)
         got = press(world, world.scene.objects[0].name)
