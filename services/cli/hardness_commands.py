@@ -50,6 +50,8 @@ def train_hardness(
     backbone_weights: Annotated[Path | None, typer.Option("--backbone-weights", help="local torchvision state_dict")]
     = None,
     threads: Annotated[int, typer.Option("--threads", min=1, help="torch threads (1 is fastest on a shared CPU)")] = 1,
+    rehearsal: Annotated[float | None, typer.Option("--rehearsal", min=0.0, help="finetune: pretraining presses"
+                                                    " replayed per fine-tuning press (default: the stage's)")] = None,
 ) -> None:
     """Pretrain a hardness model, or fine-tune a checkpoint on the fine-tuning objects."""
     from services.tactile.hardness.augment import Augmentation
@@ -71,7 +73,8 @@ def train_hardness(
     arch = arch or CPU_DEFAULT
     config = default_config(arch, stage, epochs=epochs, input_size=input_size, frames=frames or 2, seed=seed,
                             batch_size=batch_size, lr_body=lr_body, lr_head=lr_head, bf16=bf16, threads=threads,
-                            augmentation=Augmentation(vflip=vflip))
+                            augmentation=Augmentation(vflip=vflip),
+                            rehearsal=rehearsal if stage == "finetune" else None)
     data = data or DATASETS / STAGE_DATA[stage]
     out = out or MODELS / f"{model_id(config)}-{stage}"
     if stage == "pretrain":

@@ -40,6 +40,11 @@ class EncodedSet:
     def __len__(self) -> int:
         return len(self.rows)
 
+    def concat(self, other: EncodedSet) -> EncodedSet:
+        """Both sets' presses (in memory); the dataset record stays this set's."""
+        return EncodedSet(np.concatenate([np.asarray(self.x), np.asarray(other.x)]),
+                          np.concatenate([self.shore00, other.shore00]), self.rows + other.rows, self.dataset)
+
 
 @dataclass
 class PressList:

@@ -43,19 +43,20 @@ def on_split(folder: Path | str, data_root: Path | str, split: str | None = "tes
     return StageResult(figures, pred, true)
 
 
-def loo(pretrained: Path | str, finetune_root: Path | str, epochs: int | None = None,
+def loo(pretrained: Path | str, finetune_root: Path | str, epochs: int | None = None, rehearsal: float | None = None,
         log: Callable[[str], None] = print) -> StageResult:
     """Leave-one-object-out: fine-tune the pretrained checkpoint on 6 objects, test on the 7th; per
-    object and pooled."""
+    object and pooled. `rehearsal`: the fine-tuned model's recipe (None: the stage default)."""
     base = _config_of(pretrained)
     config = default_config(base.arch, "finetune", input_size=base.input_size, frames=base.frames, seed=base.seed,
-                            epochs=epochs, bf16=base.bf16, threads=base.threads)
+                            epochs=epochs, bf16=base.bf16, threads=base.threads, rehearsal=rehearsal)
     per_object = leave_one_out(config, finetune_root, pretrained, log)
     pred = np.concatenate([p for p, _ in per_object.values()])
     true = np.concatenate([t for _, t in per_object.values()])
     objects = {g: scores(p, t) | {"median": float(np.median(p)), "truth": float(t[0])}
                for g, (p, t) in per_object.items()}
-    return StageResult(scores(pred, true) | {"per_object": objects, "epochs": config.epochs}, pred, true)
+    return StageResult(scores(pred, true) | {"per_object": objects, "epochs": config.epochs,
+                                             "rehearsal": config.rehearsal}, pred, true)
 
 
 def fruit(folder: Path | str, fruit_root: Path | str, fired_only: bool = False) -> dict:

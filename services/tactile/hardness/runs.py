@@ -90,22 +90,41 @@ def pretrain(config: TrainConfig, data_root: Path | str, out: Path | str | None,
     return output
 
 
+def rehearsal_set(config: TrainConfig, init_card: dict | None, n_finetune: int,
+                  root: Path | str | None = None) -> tuple[EncodedSet | None, dict | None]:
+    """`config.rehearsal` × `n_finetune` presses drawn (seeded) from the train split of the data `init`
+    was pretrained on (or `root`), and a record of them for the card; (None, None) when off."""
+    if config.rehearsal <= 0:
+        return None, None
+    root = root or (init_card or {}).get("data", {}).get("path")
+    if root is None or not Path(root).is_dir():
+        raise CheckpointError(f"rehearsal needs the pretraining data; {root!r} is not a dataset folder")
+    pool = encoded(root, config).where(lambda r: r.split == "train")
+    k = min(len(pool), round(config.rehearsal * n_finetune))
+    keep = np.sort(np.random.default_rng(config.seed).choice(len(pool), k, replace=False))
+    return pool.subset(keep), {"path": str(root), "name": pool.dataset.get("name"), "presses": int(k)}
+
+
 def finetune(config: TrainConfig, data_root: Path | str, init: Path | str, out: Path | str | None,
-             exclude_groups: tuple[str, ...] = (), limit: int | None = None,
+             exclude_groups: tuple[str, ...] = (), limit: int | None = None, rehearsal_root: Path | str | None = None,
              log: Callable[[str], None] = print) -> RunOutput:
-    """Fine-tune `init` on every object not in `exclude_groups` (val split for selection)."""
+    """Fine-tune `init` on every object not in `exclude_groups` (val split for selection), with
+    `config.rehearsal` pretraining presses per fine-tuning press mixed in (selection still on the
+    fine-tuning objects' val presses only)."""
     model, init_card = initial_model(config, init, None)
     data = encoded(data_root, config)
     use = data.where(lambda r: r.group not in exclude_groups)
     train_set, val_set = use.where(lambda r: r.split != "val"), use.where(lambda r: r.split == "val")
     train_set = train_set.subset(range(min(limit or len(train_set), len(train_set))))
-    log(f"finetune {config.arch}: {len(train_set)} train, {len(val_set)} val, held out {list(exclude_groups)}")
-    result = train(model, config, train_set, val_set, log)
+    replay, replay_record = rehearsal_set(config, init_card, len(train_set), rehearsal_root)
+    log(f"finetune {config.arch}: {len(train_set)} train (+{len(replay or ())} rehearsal), {len(val_set)} val,"
+        f" held out {list(exclude_groups)}")
+    result = train(model, config, train_set if replay is None else train_set.concat(replay), val_set, log)
     metrics = {"val": scores(predict(model, val_set), val_set.shore00)}
     output = RunOutput(model, result, metrics)
     if out is not None:
-        save_checkpoint(out, model, card_for(config, output, data, init_card, init,
-                                             exclude_groups=list(exclude_groups), train_presses=len(train_set)))
+        save_checkpoint(out, model, card_for(config, output, data, init_card, init, exclude_groups=list(exclude_groups),
+                                             train_presses=len(train_set), rehearsal=replay_record))
     return output
 
 

@@ -49,7 +49,9 @@ def evaluate_model(model: Path, pretrained: Path, data: dict[str, Path], loo_epo
         if stage == "pretrain":
             results["pretrain"] = evaluation.on_split(pretrained, root, "test")
         elif stage == "loo":
-            results["finetune_loo"] = evaluation.loo(pretrained, root, loo_epochs)
+            # the fine-tuned model's own recipe; a pretrained-only checkpoint gets the stage default
+            rehearsal = None if pretrained_only else card["config"].get("rehearsal", 0.0)
+            results["finetune_loo"] = evaluation.loo(pretrained, root, loo_epochs, rehearsal)
         elif stage == "unseen":
             results["unseen_shapes"] = evaluation.on_split(pretrained, root, None)
             if not pretrained_only:

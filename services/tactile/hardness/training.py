@@ -39,6 +39,9 @@ class TrainConfig:
     seed: int = 0
     bf16: bool = False
     threads: int = 1
+    # fine-tuning only: pretraining presses replayed per fine-tuning press, so a few objects of one
+    # narrow hardness band do not pull every prediction towards their mean (see runs.finetune)
+    rehearsal: float = 0.0
     augmentation: Augmentation = field(default_factory=Augmentation)
 
     def to_dict(self) -> dict:

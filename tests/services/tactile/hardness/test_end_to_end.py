@@ -11,6 +11,7 @@ import torch
 from typer.testing import CliRunner
 
 from services.cli.main import app
+from services.tactile.datasets import DatasetIndex
 from services.tactile.hardness.checkpoint import read_card
 
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(900)]
@@ -34,8 +35,12 @@ def test_train_then_eval_on_tiny_datasets(tiny_datasets: dict[str, Path], tmp_pa
     assert len(list(Path("var/cache/hardness").glob("hardness-pretrain-*.npy"))) == 1  # encoded once
 
     out = _run(["train", "hardness", "--stage", "finetune", "--data", str(fine), "--init", "a", "--out", "final",
-                "--epochs", "1", "--batch-size", "4"])
+                "--epochs", "1", "--batch-size", "4", "--rehearsal", "1"])
     card = read_card("final")
+    # rehearsal replays as many pretraining presses (train split of the init's data) as there are fine-tuning ones
+    pre_train = len(DatasetIndex(pre).split("train"))
+    assert card["config"]["rehearsal"] == 1.0 and card["rehearsal"]["name"] == "hardness-pretrain"
+    assert card["rehearsal"]["presses"] == min(pre_train, card["train_presses"]) > 0
     assert out["out"] == "final" and card["config"]["input_size"] == 48 and card["init"]["path"] == "a"
     assert card["data"]["name"] == "hardness-finetune" and card["stage"] == "finetune" and card["command"]
     assert len(card["history"]) == 1 and {"train_loss", "val_loss", "lr_body", "lr_head"} <= set(card["history"][0])
@@ -48,6 +53,7 @@ def test_train_then_eval_on_tiny_datasets(tiny_datasets: dict[str, Path], tmp_pa
     assert entry["scale"] == "CPU default" and entry["skipped"] == ["fruit: no dataset at no-such-folder"]
     loo = entry["stages"]["finetune_loo"]
     assert len(loo["per_object"]) == 7 and loo["n"] == 7 and np.isfinite(loo["rmse"])
+    assert loo["rehearsal"] == 1.0  # LOO fine-tunes by the model's own recipe
     assert entry["stages"]["unseen_shapes"]["n"] == 3 and "rmse" in entry["stages"]["pretrain"]
     assert Path("docs/results", loo["plot"]).stat().st_size > 1000
     table = Path("docs/results/hardness.md").read_text()
