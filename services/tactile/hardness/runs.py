@@ -20,7 +20,8 @@ from services.tactile.hardness.training import TrainConfig, TrainResult, predict
 PAPER_DEFAULTS = {"pretrain": {"epochs": 80, "input_size": 224, "batch_size": 8, "lr_body": 3e-5, "lr_head": 5e-5},
                   "finetune": {"epochs": 15, "input_size": 224, "batch_size": 8, "lr_body": 3e-5, "lr_head": 5e-5}}
 CPU_DEFAULTS = {"pretrain": {"epochs": 10, "input_size": 64, "batch_size": 16, "lr_body": 5e-4, "lr_head": 1e-3},
-                "finetune": {"epochs": 4, "input_size": 64, "batch_size": 16, "lr_body": 1e-4, "lr_head": 2e-4}}
+                "finetune": {"epochs": 4, "input_size": 64, "batch_size": 16, "lr_body": 1e-4, "lr_head": 2e-4,
+                             "rehearsal": 2.0}}  # measured: LOO RMSE 6.36 against 7.44 without, fruit 9.0 / 11.1
 
 
 def default_config(arch: str, stage: str, **overrides: object) -> TrainConfig:
