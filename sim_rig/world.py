@@ -90,13 +90,10 @@ SCALE_HALF_HEIGHT_M = 0.008
 # newtons a GelSight press takes: the contact must be much softer than the arm's ~13 N/mm. MuJoCo's soft
 # contact is in acceleration units, so one time constant would make a 20 g strawberry push back ten times
 # less than a 400 g mango. The pad therefore collides only through explicit pairs, one per object geom
-# (time constant from the object's mass, for about PAD_N_PER_MM) and one with the table.
-PAD_N_PER_MM = 1.5
-PAD_TIMECONST_REF = (0.15, 0.35)  # (s, kg): measured to give about PAD_N_PER_MM on a 350 g mango
+# (time constant from the object's mass: about 1 N/mm whatever it weighs) and one with the table.
+PAD_TIMECONST_REF = (0.15, 0.35)  # (s, kg): measured 2.4 N at 3.3 mm on a 350 g mango
 PAD_TABLE_TIMECONST_S = 0.03
 PAD_MIN_TIMECONST_S = 0.004  # ≥ 2 physics steps, or the contact is unstable
-PAD_FRICTION = (1.2, 1.2, 0.005, 0.0001, 0.0001)
-PAD_SOLIMP = (0.9, 0.95, 0.002, 0.5, 2.0)
 
 
 def pad_timeconst(mass_kg: float) -> float:
@@ -108,17 +105,19 @@ def pad_timeconst(mass_kg: float) -> float:
 def _add_pad_pairs(spec: mujoco.MjSpec, objects: list[str]) -> None:
     pad = spec.geom(ARM_PREFIX + GEL_PAD_GEOM)
     pad.contype, pad.conaffinity = 0, 0  # no dynamic contacts: the pairs below are the pad's only ones
+    slide, spin, roll = pad.friction  # the gel class's own friction and impedance (the robot's XML)
     for name, other in [("table", "table"), *((o, f"{o}_geom") for o in objects)]:
-        spec.add_pair(name=f"pad_{name}", geomname1=pad.name, geomname2=other, condim=4,
-                      friction=list(PAD_FRICTION), solimp=list(PAD_SOLIMP), solref=[PAD_TABLE_TIMECONST_S, 1.0])
+        spec.add_pair(name=f"pad_{name}", geomname1=pad.name, geomname2=other, condim=pad.condim,
+                      friction=[slide, slide, spin, roll, roll], solimp=list(pad.solimp),
+                      solref=[PAD_TABLE_TIMECONST_S, 1.0])
 
 
 def _tune_pad_pairs(model: mujoco.MjModel) -> None:
     """Set each object pair's time constant from the mass the compiled model gives the object."""
     for i in range(model.npair):
-        other = model.pair_geom2[i]
-        if model.geom(other).name != "table":
-            model.pair_solref[i] = [pad_timeconst(float(model.body_mass[model.geom_bodyid[other]])), 1.0]
+        name = model.pair(i).name.removeprefix("pad_")  # the compiler may swap a pair's geoms: go by name
+        if name != "table":
+            model.pair_solref[i] = [pad_timeconst(float(model.body(name).mass[0])), 1.0]
 
 
 def _add_arm(spec: mujoco.MjSpec, name: str, tool: str) -> None:

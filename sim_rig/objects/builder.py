@@ -12,7 +12,7 @@ from sim_rig.objects.catalogue import REFERENCE_RGB, kind
 from sim_rig.scene import SceneObject
 
 # Stiff contacts for resting on the table and being pushed: an object must not sink into the table
-# when pressed. The give of a press is the gel pad's contact pairs (world.PAD_N_PER_MM) and the tactile
+# when pressed. The give of a press is the gel pad's contact pairs (world.pad_timeconst) and the tactile
 # image's hardness model, not this.
 OBJECT_SOLREF = [0.004, 1.0]
 

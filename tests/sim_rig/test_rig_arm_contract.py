@@ -53,7 +53,7 @@ async def test_pressing_a_sphere_shows_in_tactile_wrench_and_state(rig: None, no
     assert pressed.image.shape == (512, 512, 3)
     assert ssim_volume(reference, pressed.image) < 0.96  # TactEx's contact threshold
     wrench = await asyncio.wait_for(node.subscribe(RIG_WRENCH, sensor="wrist").recv(), 10)
-    assert np.linalg.norm(wrench.force) > 0.3  # the pad contact gives about 1 N/mm (sim_rig.world.PAD_N_PER_MM)
+    assert np.linalg.norm(wrench.force) > 0.3  # the pad contact gives about 1 N/mm (sim_rig.world.pad_timeconst)
     state = await asyncio.wait_for(node.subscribe(RIG_ARM_STATE, arm="main").recv(), 10)
     assert len(state.joints.position) == 6 and not state.moving
     audio = await asyncio.wait_for(node.subscribe(RIG_AUDIO, mic="gripper").recv(), 10)

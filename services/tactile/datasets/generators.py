@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from sim_rig.scene import SceneObject
 
 GENERATOR_VERSION = "1.2.0"  # 1.1: arm presses aim above the centre of mass (sim_rig.press.top_of);
-# 1.2: the gel pad contact yields (~1 N/mm pairs, sim_rig.world.PAD_N_PER_MM), so arm presses deepen as commanded
+# 1.2: the gel pad contact yields (~1 N/mm pairs, sim_rig.world.pad_timeconst), so arm presses deepen as commanded
 Split = Literal["train", "val", "test"]
 
 
