@@ -31,15 +31,23 @@ def top_of(world: World, name: str) -> np.ndarray:
 
     Above the centre of mass, not the body origin: a resting object's table contact lies under its centre
     of mass, so a press there loads it through that contact and does not rock it. A pear-shaped avocado's
-    mesh origin sits ~8 mm off it, and presses there rolled the fruit out from under the pad."""
+    mesh origin sits ~8 mm off it, and presses there rolled the fruit out from under the pad.
+    Five rays (the centre and four 1 mm around it): a ray through the pole vertex of a revolved mesh can
+    slip between its triangles to the table."""
     body = world.model.body(name).id
     x, y, _ = world.data.xipos[body]
     geomid = np.zeros(1, np.int32)
     groups = np.zeros(6, np.uint8)
     groups[OBJECT_GROUP] = 1
-    dist = mujoco.mj_ray(world.model, world.data, np.array([x, y, 0.5]), np.array([0.0, 0.0, -1.0]), groups, 1,
-                         -1, geomid)
-    return np.array([x, y, 0.5 - dist])
+    heights = []
+    for dx, dy in ((0, 0), (1e-3, 0), (-1e-3, 0), (0, 1e-3), (0, -1e-3)):
+        dist = mujoco.mj_ray(world.model, world.data, np.array([x + dx, y + dy, 0.5]), np.array([0.0, 0.0, -1.0]),
+                             groups, 1, -1, geomid)
+        if dist >= 0 and world.model.geom_bodyid[geomid[0]] == body:
+            heights.append(0.5 - dist)
+    if not heights:
+        raise ValueError(f"{name}: no surface of it above its centre of mass")
+    return np.array([x, y, max(heights)])
 
 
 def _go(world: World, position: np.ndarray, speed: float | None = None) -> None:

@@ -14,7 +14,7 @@ eval_app = typer.Typer(help="Evaluate models and write docs/results/.", no_args_
 DATASETS = Path("var") / "datasets"
 MODELS = Path("var") / "models"
 STAGE_DATA = {"pretrain": "hardness-pretrain", "finetune": "hardness-finetune"}
-EVAL_STAGES = ("pretrain", "loo", "unseen", "fruit")
+EVAL_STAGES = ("pretrain", "loo", "unseen", "fruit", "arm")
 
 
 @train_app.callback()
@@ -31,7 +31,8 @@ def _eval() -> None:
 def train_hardness(
     stage: Annotated[str, typer.Option("--stage", help="pretrain or finetune")],
     arch: Annotated[str | None, typer.Option("--arch", help="architecture name (default: the CPU default)")] = None,
-    data: Annotated[Path | None, typer.Option("--data", help="dataset folder (default var/datasets/hardness-<stage>)")]
+    data: Annotated[list[Path] | None, typer.Option("--data", help="dataset folder (default var/datasets/"
+                                                    "hardness-<stage>); finetune: repeat it to train on several")]
     = None,
     init: Annotated[Path | None, typer.Option("--init", help="checkpoint folder to start from (finetune: required)")]
     = None,
@@ -53,7 +54,8 @@ def train_hardness(
     rehearsal: Annotated[float | None, typer.Option("--rehearsal", min=0.0, help="finetune: pretraining presses"
                                                     " replayed per fine-tuning press (default: the stage's)")] = None,
 ) -> None:
-    """Pretrain a hardness model, or fine-tune a checkpoint on the fine-tuning objects."""
+    """Pretrain a hardness model, or fine-tune a checkpoint (on the fine-tuning objects, or on the rig's arm
+    presses: --data var/datasets/hardness-arm --data var/datasets/hardness-arm-fruit)."""
     from services.tactile.hardness.augment import Augmentation
     from services.tactile.hardness.models import ARCHITECTURES, CPU_DEFAULT
     from services.tactile.hardness.runs import default_config, finetune, model_id, pretrain
@@ -75,10 +77,12 @@ def train_hardness(
                             batch_size=batch_size, lr_body=lr_body, lr_head=lr_head, bf16=bf16, threads=threads,
                             augmentation=Augmentation(vflip=vflip),
                             rehearsal=rehearsal if stage == "finetune" else None)
-    data = data or DATASETS / STAGE_DATA[stage]
+    data = data or [DATASETS / STAGE_DATA[stage]]
     out = out or MODELS / f"{model_id(config)}-{stage}"
     if stage == "pretrain":
-        result = pretrain(config, data, out, init=init, backbone_weights=backbone_weights, limit=limit)
+        if len(data) != 1:
+            raise typer.BadParameter("--stage pretrain takes one --data folder")
+        result = pretrain(config, data[0], out, init=init, backbone_weights=backbone_weights, limit=limit)
     else:
         result = finetune(config, data, init, out, limit=limit)  # type: ignore[arg-type]
     print(json.dumps({"out": str(out), "best_epoch": result.result.best_epoch, "metrics": result.metrics,
@@ -91,12 +95,13 @@ def eval_hardness(
     = None,
     pretrained: Annotated[Path | None, typer.Option("--pretrained", help="its pretrained checkpoint (default:"
                                                    " MODEL/pretrained)")] = None,
-    stages: Annotated[str, typer.Option("--stages", help="comma list of pretrain, loo, unseen, fruit")]
+    stages: Annotated[str, typer.Option("--stages", help="comma list of pretrain, loo, unseen, fruit, arm")]
     = ",".join(EVAL_STAGES),
     pretrain_data: Annotated[Path, typer.Option("--pretrain-data")] = DATASETS / "hardness-pretrain",
     finetune_data: Annotated[Path, typer.Option("--finetune-data")] = DATASETS / "hardness-finetune",
     unseen_data: Annotated[Path, typer.Option("--unseen-data")] = DATASETS / "hardness-unseen-shapes",
     fruit_data: Annotated[Path, typer.Option("--fruit-data")] = DATASETS / "fruit-ripeness",
+    arm_data: Annotated[Path, typer.Option("--arm-data")] = DATASETS / "hardness-arm",
     loo_epochs: Annotated[int | None, typer.Option("--loo-epochs", min=1, help="fine-tuning epochs per fold")] = None,
     fired_only: Annotated[bool, typer.Option("--fruit-fired-only/--fruit-all", help="fruit: only presses where"
                                             " the contact rule fired")] = False,
@@ -113,7 +118,8 @@ def eval_hardness(
         raise typer.BadParameter(f"unknown stages {unknown}; known: {', '.join(EVAL_STAGES)}")
     model = model or MODELS_DIR / DEFAULT_MODEL
     pretrained = pretrained or model / "pretrained"
-    data = {"pretrain": pretrain_data, "loo": finetune_data, "unseen": unseen_data, "fruit": fruit_data}
+    data = {"pretrain": pretrain_data, "loo": finetune_data, "unseen": unseen_data, "fruit": fruit_data,
+            "arm": arm_data}
     entry = evaluate_model(model, pretrained, {s: data[s] for s in wanted}, loo_epochs=loo_epochs,
                            fired_only=fired_only, plots=plots)
     print(json.dumps({k: v for k, v in entry.get("stages", {}).items()}, default=str)[:2000])

@@ -22,6 +22,9 @@ class WorkspaceError(MotionError, ValueError):
         super().__init__(f"{robot}: target {p} m (base frame) is outside the workspace box {w.lo}..{w.hi} m "
                          f"at {w.min_radius}..{w.max_radius} m from the base axis")
 
+    def __reduce__(self) -> tuple:  # the arguments, not the message: it crosses worker processes
+        return type(self), (self.robot, self.position, self.workspace)
+
 
 class UnreachableError(MotionError):
     """Inverse kinematics cannot bring the tool site within tolerance of the target."""
@@ -34,4 +37,8 @@ class UnreachableError(MotionError):
         if np.isfinite(self.position_error_m):
             left = (f" (left {self.position_error_m * 1e3:.2f} mm, "
                     f"{np.degrees(self.orientation_error_rad):.2f} deg off)")
+        self.reason = reason
         super().__init__(f"{robot}: {reason}{left}")
+
+    def __reduce__(self) -> tuple:
+        return type(self), (self.robot, self.reason, self.position_error_m, self.orientation_error_rad)

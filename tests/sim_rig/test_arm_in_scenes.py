@@ -52,3 +52,14 @@ def test_press_needs_the_gelsight_arm() -> None:
     world = World(Scene(arm=None, objects=[SceneObject(kind="lime", x=-0.1, y=-0.45)]))
     with pytest.raises(ValueError, match="GelSight arm"):
         press(world, "lime_0")
+
+
+def test_top_of_an_orange_is_its_top_not_the_table() -> None:
+    """A ray straight down the axis of a revolved mesh passes its pole vertex and could miss the fruit."""
+    orange = SceneObject(kind="orange", ripeness="fresh", shore00=77.3, length_mm=73.3, width_mm=73.8, x=-0.1363,
+                         y=-0.6234, yaw_deg=11.1, colour_seed=1681637875)
+    world = World(Scene(seed=2118643072, objects=[orange]))
+    world.settle(0.3)
+    top = top_of(world, "orange_0")
+    centre = world.data.xipos[world.model.body("orange_0").id]
+    assert abs(top[2] - (centre[2] + 0.0369)) < 0.004  # about half its 73.8 mm width above its centre

@@ -23,8 +23,9 @@ from sim_rig.tactile.shapes import Box, Cylinder, Ellipsoid, Shape, Sphere
 if TYPE_CHECKING:
     from sim_rig.scene import SceneObject
 
-GENERATOR_VERSION = "1.2.0"  # 1.1: arm presses aim above the centre of mass (sim_rig.press.top_of);
-# 1.2: the gel pad contact yields (~1 N/mm pairs, sim_rig.world.pad_timeconst), so arm presses deepen as commanded
+GENERATOR_VERSION = "1.3.0"  # 1.1: arm presses aim above the centre of mass (sim_rig.press.top_of);
+# 1.2: the gel pad contact yields (~1 N/mm pairs, sim_rig.world.pad_timeconst), so arm presses deepen as commanded;
+# 1.3: hardness-arm; top_of casts five rays (one through a revolved mesh's pole vertex could miss it)
 Split = Literal["train", "val", "test"]
 
 
@@ -197,7 +198,7 @@ FRUIT_GROUPS: tuple[tuple[str, str], ...] = (
 FRUIT_PRESSES = 20
 
 
-def _fruit_scene_object(spec_params: dict[str, Any], kind: str, ripeness: str) -> SceneObject:
+def _arm_scene_object(spec_params: dict[str, Any], kind: str, ripeness: str | None) -> SceneObject:
     from sim_rig.scene import SceneObject
 
     return SceneObject(kind=kind, ripeness=ripeness, shore00=spec_params["shore00"],
@@ -206,32 +207,71 @@ def _fruit_scene_object(spec_params: dict[str, Any], kind: str, ripeness: str) -
                        colour_seed=spec_params["colour_seed"])
 
 
-def _fruit_plan(index: int, rng: np.random.Generator) -> dict[str, Any]:
-    from sim_rig.scene import Scene, SceneObject
+def _arm_plan_fields(obj: SceneObject, rng: np.random.Generator, x: float, y: float, split: Split,
+                     group: str) -> dict[str, Any]:
+    """Place `obj` (kind, and a stage or a Shore 00) at (x, y) with a random yaw; the plan's fields."""
+    from sim_rig.scene import Scene
 
-    kind, ripeness = FRUIT_GROUPS[index % len(FRUIT_GROUPS)]
-    x, y = -0.10 + rng.uniform(-0.03, 0.03), -0.45 + rng.uniform(-0.03, 0.03)
     yaw = _r(rng.uniform(0.0, 180.0), 1)
     scene_seed = int(rng.integers(2**31))
-    # the scene's own seed draws Shore 00 inside the stage's band and the fruit's size
-    obj = Scene(seed=scene_seed, objects=[SceneObject(kind=kind, ripeness=ripeness, x=_r(x, 4), y=_r(y, 4),
-                                                      yaw_deg=yaw)]).resolve().objects[0]
+    # the scene's own seed draws the fruit's size (and Shore 00 inside the stage's band, if not given)
+    obj = Scene(seed=scene_seed, objects=[obj.model_copy(update={"x": _r(x, 4), "y": _r(y, 4), "yaw_deg": yaw})]
+                ).resolve().objects[0]
     params = {"scene_seed": scene_seed, "shore00": obj.shore00, "length_mm": obj.length_mm,
               "width_mm": obj.width_mm, "table_x_m": obj.x, "table_y_m": obj.y, "table_yaw_deg": yaw,
               "colour_seed": obj.colour_seed}
-    return {"kind": kind, "shape": "mujoco", "params": params, "shore00": float(obj.shore00), "x_mm": 0.0,
-            "y_mm": 0.0, "yaw_deg": yaw, "split": "test", "group": f"{kind}/{ripeness}", "ripeness": ripeness}
+    return {"kind": obj.kind, "shape": "mujoco", "params": params, "shore00": float(obj.shore00 or 0.0), "x_mm": 0.0,
+            "y_mm": 0.0, "yaw_deg": yaw, "split": split, "group": group, "ripeness": obj.ripeness}
 
 
-def _fruit_render(spec: PressSpec) -> Rendered:
+def _fruit_plan(index: int, rng: np.random.Generator) -> dict[str, Any]:
+    from sim_rig.scene import SceneObject
+
+    kind, ripeness = FRUIT_GROUPS[index % len(FRUIT_GROUPS)]
+    x, y = -0.10 + rng.uniform(-0.03, 0.03), -0.45 + rng.uniform(-0.03, 0.03)
+    return _arm_plan_fields(SceneObject(kind=kind, ripeness=ripeness, x=0, y=0), rng, x, y, "test",
+                            f"{kind}/{ripeness}")
+
+
+# -- rig objects anywhere in the workspace through the arm: fine-tuning for the rig's own presses ------
+# hardness-arm: every kind the rig places except fruit-ripeness's five, so a model fine-tuned on it alone
+# meets those kinds first in fruit-ripeness; hardness-arm-fruit: those five, at new places and seeds.
+# Produce draws a stage, then a Shore 00 in it; most stages lie above 60, so the reference shapes
+# (any Shore 00) are drawn from 20–80 to even out the soft end.
+ARM_KINDS: tuple[str, ...] = ("cube", "sphere", "cylinder", "apple", "pear", "peach", "lemon", "orange", "potato",
+                              "pepper", "carrot", "corn", "zucchini", "kiwi", "strawberry", "garlic")
+ARM_FRUIT_KINDS: tuple[str, ...] = ("mango", "lime", "tomato", "banana", "avocado")
+ARM_PRESSES = 25
+
+
+def _arm_objects(kinds: tuple[str, ...]) -> Callable[[int, np.random.Generator], dict[str, Any]]:
+    def plan_one(index: int, rng: np.random.Generator) -> dict[str, Any]:
+        from sim_rig.objects.catalogue import REFERENCE_SHAPES, kind
+        from sim_rig.scene import SceneObject, Workspace
+
+        name = kinds[index % len(kinds)]
+        if name in REFERENCE_SHAPES:
+            obj = SceneObject(kind=name, shore00=_r(rng.uniform(20.0, 80.0), 1), x=0, y=0)
+        else:
+            obj = SceneObject(kind=name, ripeness=str(rng.choice([s.name for s in kind(name).stages])), x=0, y=0)
+        workspace = Workspace()
+        while True:  # anywhere the arm probes in a scenario, so presses see the arm's whole range of postures
+            x, y = rng.uniform(*workspace.x), rng.uniform(*workspace.y)
+            if workspace.contains(x, y):
+                break
+        return _arm_plan_fields(obj, rng, x, y, _split(rng), name)
+    return plan_one
+
+
+def _arm_render(spec: PressSpec) -> Rendered:
     from services.tactile.metrics import detect_markers, is_contact, marker_displacement, ssim_volume
     from sim_rig.press import press
     from sim_rig.scene import Scene
     from sim_rig.world import World
 
-    obj = _fruit_scene_object(spec.params, spec.kind, spec.ripeness or "")
-    # fruit is pressed with the fine-tuning sensor (setup B), as TactEx pressed fruit with its own sensor
-    world = World(Scene(name=f"fruit-{spec.id}", seed=spec.params["scene_seed"], objects=[obj], gelsight_setup="B"))
+    obj = _arm_scene_object(spec.params, spec.kind, spec.ripeness)
+    # pressed with the fine-tuning sensor (setup B), as TactEx pressed fruit with its own sensor
+    world = World(Scene(name=f"press-{spec.id}", seed=spec.params["scene_seed"], objects=[obj], gelsight_setup="B"))
     try:
         world.settle(0.3)
         got = press(world, world.scene.objects[0].name)
@@ -255,7 +295,14 @@ GENERATORS: dict[str, Generator] = {g.name: g for g in (
               _finetune_plan, _render_analytic(setup_b, "tactex")),
     Generator("fruit-ripeness", "mango, lime, tomato at two stages, banana and avocado at three, 20 presses"
               " each, through the arm in a MuJoCo world (sim_rig.press.press), setup B",
-              len(FRUIT_GROUPS) * FRUIT_PRESSES, "B", "arm", _fruit_plan, _fruit_render),
+              len(FRUIT_GROUPS) * FRUIT_PRESSES, "B", "arm", _fruit_plan, _arm_render),
+    Generator("hardness-arm", "the rig's other kinds (cube, sphere and cylinder at Shore 00 20–80, 13 produce kinds"
+              " at their stages; none of fruit-ripeness's five) anywhere in the workspace, random yaw, 25 presses"
+              " each, through the arm (sim_rig.press.press), setup B", len(ARM_KINDS) * ARM_PRESSES, "B", "arm",
+              _arm_objects(ARM_KINDS), _arm_render),
+    Generator("hardness-arm-fruit", "fruit-ripeness's five kinds (mango, lime, tomato, banana, avocado) at a random"
+              " stage anywhere in the workspace, random yaw, 25 presses each, through the arm, setup B",
+              len(ARM_FRUIT_KINDS) * ARM_PRESSES, "B", "arm", _arm_objects(ARM_FRUIT_KINDS), _arm_render),
     Generator("hardness-unseen-shapes", "shapes kept out of pretraining (box edges, elongated ellipsoids, short"
               " cylinders) across Shore 00 20–95, setup A, contact at SSIM ≤ 0.90", 600, "A", "analytic",
               _shape_press(_unseen_shape, all_test=True), _render_analytic(default_config, "ssim90")),

@@ -30,16 +30,21 @@ def _config_of(folder: Path | str) -> TrainConfig:
     return TrainConfig.from_dict(load_checkpoint(folder)[1]["config"])
 
 
-def on_split(folder: Path | str, data_root: Path | str, split: str | None = "test") -> StageResult:
-    """Scores of the model in `folder` on one split of a dataset (None: every press)."""
+def on_split(folder: Path | str, data_root: Path | str, split: str | None = "test",
+             fired_only: bool = False) -> StageResult:
+    """Scores of the model in `folder` on one split of a dataset (None: every press), or on the presses
+    of it where the contact rule fired (`not_fired` counts the others either way)."""
     model, _ = load_checkpoint(folder)
     config = _config_of(folder)
     data: EncodedSet = encoded(data_root, config)
     if split is not None:
         data = data.where(lambda r: r.split == split)
+    not_fired = sum(not r.contact_fired for r in data.rows)
+    if fired_only:
+        data = data.where(lambda r: r.contact_fired)
     pred, true = predict(model, data), np.asarray(data.shore00)
-    figures = scores(pred, true) | {"dataset": data.dataset["name"], "not_fired": sum(not r.contact_fired
-                                                                                      for r in data.rows)}
+    figures = scores(pred, true) | {"dataset": data.dataset["name"], "not_fired": not_fired} | (
+        {"fired_only": True} if fired_only else {})
     return StageResult(figures, pred, true)
 
 

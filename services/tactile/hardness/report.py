@@ -46,6 +46,27 @@ def table2(models: dict) -> list[tuple[str, ...]]:
     return rows
 
 
+RIG_STAGES = (("arm_test", "hardness-arm test"), ("fruit_arm", "fruit-ripeness (all presses)"))
+
+
+def rig_table(models: dict) -> str:
+    """The model itself (not a LOO fold) on presses the simulated arm made in the rig."""
+    rows = [(model_id, entry["stages"]) for model_id, entry in sorted(models.items())
+            if any(k in entry.get("stages", {}) for k, _ in RIG_STAGES)]
+    if not rows:
+        return ""
+    header = ["model"] + [f"{label} {m}" for _, label in RIG_STAGES for m in ("RMSE", "R²", "ρ", "n")]
+    lines = ["### Rig arm presses", "", "| " + " | ".join(header) + " |", "|---" * len(header) + "|"]
+    for model_id, stages in rows:
+        cells = [model_id]
+        for key, _ in RIG_STAGES:
+            stage = stages.get(key, {})
+            cells += [_f(stage.get("rmse")), _f(stage.get("r2")), _f(stage.get("spearman")),
+                      str(stage.get("n", "–"))]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join([*lines, ""])
+
+
 def table3(models: dict) -> str:
     """Fruit comparisons per model: stage medians and IQR, U and (Holm-adjusted) p."""
     lines = []
@@ -107,5 +128,6 @@ def training_data(models: dict) -> str:
 
 
 def write(models: dict, notes: str = "") -> None:
-    text = "\n".join(part for part in (training_data(models), per_object(models), table3(models), notes) if part)
+    text = "\n".join(part for part in (training_data(models), rig_table(models), per_object(models), table3(models),
+                                        notes) if part)
     reports.save(NAME, table2(models), {"models": models}, notes=text)

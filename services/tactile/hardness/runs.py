@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import functools
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -37,6 +38,19 @@ def model_id(config: TrainConfig) -> str:
 
 def encoded(root: Path | str, config: TrainConfig, cache_dir: Path | str | None = DEFAULT_CACHE) -> EncodedSet:
     return encode_dataset(root, picks_for(config.frames), config.input_size, cache_dir)
+
+
+def encoded_all(roots: Sequence[Path | str], config: TrainConfig) -> EncodedSet:
+    """Several datasets as one; its record names them all (`parts` keeps each one's own record)."""
+    sets = [encoded(root, config) for root in roots]
+    if len(sets) == 1:
+        return sets[0]
+    whole = functools.reduce(EncodedSet.concat, sets)
+    parts = [s.dataset for s in sets]
+    record = {"name": " + ".join(str(p.get("name")) for p in parts), "presses": sum(p.get("presses", 0) for p in parts),
+              "path": ",".join(str(p.get("path")) for p in parts), "partial": any(p.get("partial") for p in parts),
+              "parts": parts}
+    return EncodedSet(whole.x, whole.shore00, whole.rows, record)
 
 
 @dataclass
@@ -106,15 +120,18 @@ def rehearsal_set(config: TrainConfig, init_card: dict | None, n_finetune: int,
     return pool.subset(keep), {"path": str(root), "name": pool.dataset.get("name"), "presses": int(k)}
 
 
-def finetune(config: TrainConfig, data_root: Path | str, init: Path | str, out: Path | str | None,
+def finetune(config: TrainConfig, data_root: Path | str | Sequence[Path | str], init: Path | str,
+             out: Path | str | None,
              exclude_groups: tuple[str, ...] = (), limit: int | None = None, rehearsal_root: Path | str | None = None,
              log: Callable[[str], None] = print) -> RunOutput:
     """Fine-tune `init` on every object not in `exclude_groups` (val split for selection), with
     `config.rehearsal` pretraining presses per fine-tuning press mixed in (selection still on the
-    fine-tuning objects' val presses only)."""
+    fine-tuning objects' val presses only). Presses whose contact rule never fired (an arm press on a
+    fruit that rolled away) carry no touch of the object and are left out. Several `data_root`s are
+    fine-tuned on together."""
     model, init_card = initial_model(config, init, None)
-    data = encoded(data_root, config)
-    use = data.where(lambda r: r.group not in exclude_groups)
+    data = encoded_all([data_root] if isinstance(data_root, (str, Path)) else data_root, config)
+    use = data.where(lambda r: r.group not in exclude_groups and r.contact_fired)
     train_set, val_set = use.where(lambda r: r.split != "val"), use.where(lambda r: r.split == "val")
     train_set = train_set.subset(range(min(limit or len(train_set), len(train_set))))
     replay, replay_record = rehearsal_set(config, init_card, len(train_set), rehearsal_root)

@@ -18,7 +18,7 @@ def _has_data(root: Path) -> bool:
 
 def evaluate_model(model: Path, pretrained: Path, data: dict[str, Path], loo_epochs: int | None = None,
                    fired_only: bool = False, plots: bool = True) -> dict:
-    """Run the requested stages ("pretrain", "loo", "unseen", "fruit" → dataset folder); skipped stages
+    """Run the requested stages ("pretrain", "loo", "unseen", "fruit", "arm" → dataset folder); skipped stages
     (no data, no pretrained checkpoint, no fine-tuned model) are listed in the entry's `skipped`.
 
     A pretrained-only checkpoint (card stage "pretrain") is its own pretrained checkpoint: the stages
@@ -36,11 +36,12 @@ def evaluate_model(model: Path, pretrained: Path, data: dict[str, Path], loo_epo
     if have_pretrained:
         entry["training_data"] = {"pretrain": training_run(read_card(pretrained))}
         if not pretrained_only:
-            entry["training_data"]["finetune"] = training_run(card)
+            entry["training_data"].update(finetune_runs(card))
     results: dict[str, evaluation.StageResult] = {}
     for stage, root in data.items():
+        needs_pretrained = stage not in ("fruit", "arm")
         missing = (f"no dataset at {root}" if not _has_data(root)
-                   else f"no pretrained checkpoint at {pretrained}" if stage != "fruit" and not have_pretrained
+                   else f"no pretrained checkpoint at {pretrained}" if needs_pretrained and not have_pretrained
                    else f"{model} is a pretrained-only checkpoint (Table 3 uses the fine-tuned model)"
                    if stage == "fruit" and pretrained_only else None)
         if missing is not None:
@@ -58,6 +59,10 @@ def evaluate_model(model: Path, pretrained: Path, data: dict[str, Path], loo_epo
                 stages["unseen_shapes_finetuned"] = evaluation.on_split(model, root, None).figures
         elif stage == "fruit":
             entry["fruit"] = evaluation.fruit(model, root, fired_only)
+            results["fruit_arm"] = evaluation.on_split(model, root, None)
+        elif stage == "arm":
+            # a press on a pear that tipped over touches nothing: score the presses that touched
+            results["arm_test"] = evaluation.on_split(model, root, "test", fired_only=True)
     for key, result in results.items():
         stages[key] = result.figures
         if plots and len(result.true) >= 2:
@@ -83,6 +88,20 @@ def training_run(card: dict) -> dict:
                                    "train_seconds": card.get("train_seconds")}}
 
 
+def finetune_runs(card: dict) -> dict:
+    """The fine-tuning runs behind `card`, oldest first: a model fine-tuned again (on the rig's arm
+    presses) from a fine-tuned checkpoint lists that checkpoint's run too, where its folder is here."""
+    runs = {}
+    init = (card.get("init") or {}).get("path")
+    if init and (Path(init) / "card.json").is_file():
+        theirs = read_card(init)
+        if theirs["config"]["stage"] == "finetune":
+            runs.update(finetune_runs(theirs))
+    name = card["data"].get("name")
+    runs["finetune" if name in (None, "hardness-finetune") else f"finetune on {name}"] = training_run(card)
+    return runs
+
+
 def record_in_card(model: Path, entry: dict) -> None:
     """The model card carries its latest evaluation too (weights untouched)."""
     path = Path(model) / "card.json"
@@ -102,8 +121,10 @@ def reports_command() -> str:
 NOTES = """Stages: *pretrain test* = the pretrained checkpoint on the hardness-pretrain test split; *fine-tuned
 (LOO)* = the pretrained checkpoint fine-tuned on 6 of the 7 fine-tuning objects and tested on the held-out
 one, pooled over the 7 folds; *unseen shapes* = the pretrained checkpoint on hardness-unseen-shapes (same
-sensor setup A as pretraining). Fruit: one-sided Mann–Whitney U (= Wilcoxon rank-sum) that the less ripe
-stage predicts harder, U of the harder stage, p Holm-adjusted within banana and avocado. Scale "CPU default"
-is the shipped model; "reduced scale, CPU" marks paper architectures run smaller than the paper
-(input size, epochs, data): their settings are under *Training data*, and a pretrained-only
-checkpoint (no fine-tuning run) has no fruit test and LOO only where it was run."""
+sensor setup A as pretraining). *Rig arm presses*: the model itself on presses the simulated arm made
+in the rig: hardness-arm's test split (presses where the contact rule fired) and every fruit-ripeness
+press (fruit at places and seeds no training press used). Fruit: one-sided Mann–Whitney U (= Wilcoxon
+rank-sum) that the less ripe stage predicts harder, U of the harder stage, p Holm-adjusted within banana
+and avocado. Scale "CPU default" is the shipped model; "reduced scale, CPU" marks paper architectures run
+smaller than the paper (input size, epochs, data): their settings are under *Training data*, and a
+pretrained-only checkpoint (no fine-tuning run) has no fruit test and LOO only where it was run."""

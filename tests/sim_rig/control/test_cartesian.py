@@ -145,3 +145,14 @@ def test_panda_reaches_table_top_targets_within_a_millimetre() -> None:
         _run(model, data, ctrl)
         assert ctrl.error is None and ctrl.settled, f"{np.round(target, 3)}: {ctrl.error}"
         assert ctrl.site_error()[0] <= 1e-3
+
+
+def test_refusals_survive_pickling() -> None:
+    """Dataset workers raise them in another process; the pool must rebuild them to report them."""
+    import pickle
+
+    workspace = ROBOTS["ufactory_850"].workspace
+    outside = pickle.loads(pickle.dumps(WorkspaceError("arm", np.array([2.0, 0.0, 0.1]), workspace)))
+    assert isinstance(outside, WorkspaceError) and "outside the workspace" in str(outside)
+    stuck = pickle.loads(pickle.dumps(UnreachableError("arm", "did not converge", 0.002, 0.1)))
+    assert isinstance(stuck, UnreachableError) and str(stuck).startswith("arm: did not converge (left 2.00 mm")

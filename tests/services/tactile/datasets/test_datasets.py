@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 from services.cli.dataset_command import app
 from services.tactile.datasets import STORED_SIZE, DatasetIndex, difference_frames, generate, load_press
 from services.tactile.datasets.dataset import INDEX_COLUMNS
-from services.tactile.datasets.generators import FINETUNE_OBJECTS, get
+from services.tactile.datasets.generators import ARM_KINDS, FINETUNE_OBJECTS, FRUIT_GROUPS, get
 
 ANALYTIC = [("hardness-pretrain", 5), ("hardness-finetune", 7), ("hardness-unseen-shapes", 4)]
 
@@ -92,6 +92,28 @@ def test_fruit_through_the_arm(tmp_path: Path) -> None:
     assert meta["source"] == "arm" and meta["setup"] == "B" and isinstance(meta["contact_fired"], bool)
     generate("fruit-ripeness", tmp_path / "again", n=1, progress=False)
     assert _files(tmp_path / "again") == {k: v for k, v in _files(tmp_path).items() if k == "000000.npz"}
+
+
+def test_arm_presses_keep_the_fruit_kinds_out_and_spread_over_the_workspace() -> None:
+    from sim_rig.objects.catalogue import REFERENCE_SHAPES, kind
+    from sim_rig.scene import Workspace
+
+    plans = [get("hardness-arm").plan(i, 0) for i in range(3 * len(ARM_KINDS))]
+    assert {p.kind for p in plans} == set(ARM_KINDS) and not set(ARM_KINDS) & {k for k, _ in FRUIT_GROUPS}
+    assert all(Workspace().contains(p.params["table_x_m"], p.params["table_y_m"]) for p in plans)
+    for p in plans:
+        if p.kind in REFERENCE_SHAPES:
+            assert p.ripeness is None and 20 <= p.shore00 <= 80
+        else:
+            low, high = kind(p.kind).stage(p.ripeness).shore00
+            assert low <= p.shore00 <= high
+    assert {p.split for p in plans} == {"train", "val", "test"}
+
+
+def test_an_arm_press_on_a_reference_cube(tmp_path: Path) -> None:
+    generate("hardness-arm", tmp_path, n=1, progress=False)
+    index = _check_dataset(tmp_path, "hardness-arm", 1)
+    assert index.rows[0].kind == "cube" and index.rows[0].contact_fired
 
 
 def test_load_press_rejects_a_wrong_layout(tmp_path: Path) -> None:

@@ -47,10 +47,11 @@ def test_train_then_eval_on_tiny_datasets(tiny_datasets: dict[str, Path], tmp_pa
 
     _run(["eval", "hardness", "--model", "final", "--pretrained", "a", "--pretrain-data", str(pre),
           "--finetune-data", str(fine), "--unseen-data", str(tiny_datasets["hardness-unseen-shapes"]),
-          "--fruit-data", "no-such-folder", "--loo-epochs", "1"])
+          "--fruit-data", "no-such-folder", "--arm-data", "no-arm-folder", "--loo-epochs", "1"])
     results = json.loads(Path("docs/results/hardness.json").read_text())
     entry = results["models"]["final"]
-    assert entry["scale"] == "CPU default" and entry["skipped"] == ["fruit: no dataset at no-such-folder"]
+    assert entry["scale"] == "CPU default"
+    assert entry["skipped"] == ["fruit: no dataset at no-such-folder", "arm: no dataset at no-arm-folder"]
     loo = entry["stages"]["finetune_loo"]
     assert len(loo["per_object"]) == 7 and loo["n"] == 7 and np.isfinite(loo["rmse"])
     assert loo["rehearsal"] == 1.0  # LOO fine-tunes by the model's own recipe
@@ -58,3 +59,33 @@ def test_train_then_eval_on_tiny_datasets(tiny_datasets: dict[str, Path], tmp_pa
     assert Path("docs/results", loo["plot"]).stat().st_size > 1000
     table = Path("docs/results/hardness.md").read_text()
     assert "| final | CPU default |" in table and "Leave-one-object-out: final" in table
+
+
+def test_fine_tune_again_on_the_rigs_arm_presses(tiny_datasets: dict[str, Path], tmp_path: Path,
+                                                monkeypatch: pytest.MonkeyPatch) -> None:
+    """The rig stage: a fine-tuned model fine-tuned again on arm presses, rehearsing its own fine-tuning data;
+    its card and the results name both runs, and the arm test split is scored."""
+    from services.tactile.datasets import generate
+
+    monkeypatch.chdir(tmp_path)
+    arm = generate("hardness-arm", tmp_path / "arm", n=8, progress=False).out  # 6 train, 1 val, 1 test
+    pre, fine = tiny_datasets["hardness-pretrain"], tiny_datasets["hardness-finetune"]
+    common = ["--epochs", "1", "--input-size", "48", "--batch-size", "4"]
+    _run(["train", "hardness", "--stage", "pretrain", "--data", str(pre), "--out", "pre", *common])
+    _run(["train", "hardness", "--stage", "finetune", "--data", str(fine), "--init", "pre", "--out", "fine", *common])
+    _run(["train", "hardness", "--stage", "finetune", "--data", str(arm), "--init", "fine", "--out", "rig", *common,
+          "--rehearsal", "1"])
+    card = read_card("rig")
+    assert card["data"]["name"] == "hardness-arm" and card["rehearsal"]["name"] == "hardness-finetune"
+    # two datasets at once: both sets' fired train-split presses
+    _run(["train", "hardness", "--stage", "finetune", "--data", str(arm), "--data", str(fine), "--init", "fine",
+          "--out", "both", *common, "--rehearsal", "0"])
+    both = read_card("both")
+    assert both["data"]["name"] == "hardness-arm + hardness-finetune" and len(both["data"]["parts"]) == 2
+    fired_train = [r for root in (arm, fine) for r in DatasetIndex(root) if r.split != "val" and r.contact_fired]
+    assert both["train_presses"] == len(fired_train) > card["train_presses"]
+    _run(["eval", "hardness", "--model", "rig", "--pretrained", "pre", "--stages", "arm", "--arm-data", str(arm)])
+    entry = json.loads(Path("docs/results/hardness.json").read_text())["models"]["rig"]
+    assert entry["stages"]["arm_test"]["n"] == 1 and entry["skipped"] == []
+    assert list(entry["training_data"]) == ["pretrain", "finetune", "finetune on hardness-arm"]
+    assert "### Rig arm presses" in Path("docs/results/hardness.md").read_text()
