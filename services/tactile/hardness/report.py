@@ -38,6 +38,8 @@ def table2(models: dict) -> list[tuple[str, ...]]:
     header = ["model", "scale"] + [f"{label} {m}" for _, label in STAGES for m in ("RMSE", "R²", "ρ")]
     rows = [tuple(header)]
     for model_id, entry in sorted(models.items()):
+        if not any(key in entry.get("stages", {}) for key, _ in STAGES):
+            continue  # a model scored on the rig's presses only (rig_table)
         cells = [model_id, entry.get("scale", "")]
         for key, _ in STAGES:
             stage = entry.get("stages", {}).get(key, {})

@@ -48,6 +48,7 @@ def encoded_all(roots: Sequence[Path | str], config: TrainConfig) -> EncodedSet:
     whole = functools.reduce(EncodedSet.concat, sets)
     parts = [s.dataset for s in sets]
     record = {"name": " + ".join(str(p.get("name")) for p in parts), "presses": sum(p.get("presses", 0) for p in parts),
+              "generator_version": " + ".join(sorted({str(p.get("generator_version")) for p in parts})),
               "path": ",".join(str(p.get("path")) for p in parts), "partial": any(p.get("partial") for p in parts),
               "parts": parts}
     return EncodedSet(whole.x, whole.shore00, whole.rows, record)
