@@ -60,7 +60,7 @@ def add_object(spec: mujoco.MjSpec, obj: SceneObject) -> mujoco.MjsBody:
     if k.shape == "banana":
         vertices, faces = geometry.banana(length, width)
     else:
-        vertices, faces = geometry.revolve(length, width, k.profile, k.lobes)
+        vertices, faces = geometry.revolve(length, width, k.profile, k.lobes, k.flat_base)
         if k.lying:
             vertices = geometry.lay_down(vertices)
     spec.add_mesh(name=f"{obj.name}_mesh", uservert=vertices.ravel().tolist(), userface=faces.ravel().tolist())

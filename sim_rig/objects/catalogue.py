@@ -42,6 +42,7 @@ class Kind:
     profile: str = "ellipsoid"  # for `revolve`: the radius profile along the axis (see geometry.py)
     lobes: int = 0  # radial bumps (bell pepper lobes)
     lying: bool = True  # long axis horizontal on the table
+    flat_base: float = 0.0  # standing kinds: bottom fraction of the length flattened into a base (geometry.revolve)
     density: float = 950.0  # kg/m³
     aliases: tuple[str, ...] = field(default=())
 
@@ -71,7 +72,7 @@ PRODUCE: dict[str, Kind] = {k.name: k for k in [
         ("mealy", 66, 75, (0.65, 0.25, 0.12), 0.08)], profile="apple", lying=False),
     _k("pear", "revolve", (90, 115), (60, 72), [
         ("unripe", 82, 90, (0.55, 0.68, 0.22), 0.02),
-        ("ripe", 58, 70, (0.80, 0.75, 0.30), 0.06)], profile="pear", lying=False),
+        ("ripe", 58, 70, (0.80, 0.75, 0.30), 0.06)], profile="pear", lying=False, flat_base=0.06),
     _k("peach", "revolve", (62, 75), (65, 78), [
         ("unripe", 76, 86, (0.85, 0.60, 0.30), 0.0),
         ("ripe", 46, 60, (0.90, 0.45, 0.30), 0.02)], profile="ellipsoid", lying=False),
@@ -114,7 +115,7 @@ PRODUCE: dict[str, Kind] = {k.name: k for k in [
         ("ripe", 46, 60, (0.48, 0.36, 0.20), 0.30)], profile="ellipsoid"),
     _k("strawberry", "revolve", (32, 45), (28, 38), [
         ("fresh", 40, 55, (0.85, 0.10, 0.12), 0.25),
-        ("overripe", 25, 37, (0.60, 0.06, 0.08), 0.30)], profile="strawberry", lying=False),
+        ("overripe", 25, 37, (0.60, 0.06, 0.08), 0.30)], profile="strawberry"),  # lying: stood on its tip it tips over under a press
     _k("garlic", "revolve", (40, 50), (45, 60), [
         ("fresh", 85, 93, (0.93, 0.90, 0.85), 0.05),
         ("old", 75, 84, (0.88, 0.84, 0.75), 0.10)], profile="garlic", lying=False),
@@ -140,7 +141,7 @@ def markdown_table() -> str:
     for k in PRODUCE.values():
         stages = "; ".join(f"{s.name} {s.shore00[0]:g}–{s.shore00[1]:g}" for s in k.stages)
         shape = "curved ridged tube" if k.shape == "banana" else k.profile + (f", {k.lobes} lobes" if k.lobes else "")
-        pose = "" if k.lying else ", standing"
+        pose = "" if k.lying else ", standing" + (" on a flat base" if k.flat_base else "")
         size = f"{k.length_mm[0]:g}–{k.length_mm[1]:g} × {k.width_mm[0]:g}–{k.width_mm[1]:g}"
         rows.append(f"| {k.name} | {shape}{pose} | {size} | {stages} |")
     return "\n".join(rows)

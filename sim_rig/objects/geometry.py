@@ -73,9 +73,10 @@ def _grid_faces(rings: int, sectors: int) -> list[tuple[int, int, int]]:
     return faces
 
 
-def revolve(length: float, width: float, profile: str, lobes: int = 0, rings: int = 24,
+def revolve(length: float, width: float, profile: str, lobes: int = 0, flat_base: float = 0.0, rings: int = 24,
             sectors: int = 32) -> tuple[np.ndarray, np.ndarray]:
-    """A surface of revolution along z: (vertices N×3, faces M×3)."""
+    """A surface of revolution along z: (vertices N×3, faces M×3). `flat_base`: the bottom fraction of the
+    length pressed flat, so a standing object has a base (a round-bottomed pear tips over under a press)."""
     radius = PROFILES[profile]
     t = np.linspace(0, 1, rings + 2)[1:-1]
     theta = np.linspace(0, 2 * np.pi, sectors, endpoint=False)
@@ -84,7 +85,10 @@ def revolve(length: float, width: float, profile: str, lobes: int = 0, rings: in
     z = np.repeat(((t - 0.5) * length)[:, None], sectors, axis=1)
     rings_xyz = np.stack([r * np.cos(theta), r * np.sin(theta), z], axis=-1).reshape(-1, 3)
     poles = np.array([[0, 0, -length / 2], [0, 0, length / 2]])
-    return np.vstack([rings_xyz, poles]), np.array(_grid_faces(rings, sectors))
+    vertices = np.vstack([rings_xyz, poles])
+    if flat_base > 0:
+        vertices[:, 2] = np.maximum(vertices[:, 2], (flat_base - 0.5) * length)
+    return vertices, np.array(_grid_faces(rings, sectors))
 
 
 def banana(length: float, width: float, bend_deg: float = 55.0, rings: int = 28,

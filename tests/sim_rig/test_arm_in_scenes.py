@@ -63,3 +63,20 @@ def test_top_of_an_orange_is_its_top_not_the_table() -> None:
     top = top_of(world, "orange_0")
     centre = world.data.xipos[world.model.body("orange_0").id]
     assert abs(top[2] - (centre[2] + 0.0369)) < 0.004  # about half its 73.8 mm width above its centre
+
+
+@pytest.mark.parametrize("kind", ["pear", "strawberry"])
+def test_a_press_does_not_tip_the_fruit_over(kind: str) -> None:
+    """A pear stands on a flattened base, a strawberry lies on its side: before, both tipped over under the
+    pad and TactEx's contact rule never fired (24 and 23 of 25 hardness-arm presses)."""
+    world = World(Scene(seed=2, objects=[SceneObject(kind=kind, ripeness="ripe" if kind == "pear" else "fresh",
+                                                     x=-0.10, y=-0.45, yaw_deg=30)]))
+    world.settle(0.5)
+    body = world.model.body(f"{kind}_0").id
+    before = world.data.xquat[body].copy()
+    got = press(world, f"{kind}_0")
+    tilt_deg = np.degrees(2 * np.arccos(min(1.0, abs(float(np.dot(before, world.data.xquat[body]))))))
+    reference, first = got.reference, got.frames[0]
+    assert got.depths_mm[0] < 8  # the rule fired well before the search's 12 mm end
+    assert marker_displacement(detect_markers(reference), detect_markers(first)) >= 2.0
+    assert tilt_deg < 20, tilt_deg

@@ -23,9 +23,10 @@ from sim_rig.tactile.shapes import Box, Cylinder, Ellipsoid, Shape, Sphere
 if TYPE_CHECKING:
     from sim_rig.scene import SceneObject
 
-GENERATOR_VERSION = "1.3.0"  # 1.1: arm presses aim above the centre of mass (sim_rig.press.top_of);
+GENERATOR_VERSION = "1.4.0"  # 1.1: arm presses aim above the centre of mass (sim_rig.press.top_of);
 # 1.2: the gel pad contact yields (~1 N/mm pairs, sim_rig.world.pad_timeconst), so arm presses deepen as commanded;
-# 1.3: hardness-arm; top_of casts five rays (one through a revolved mesh's pole vertex could miss it)
+# 1.3: hardness-arm; top_of casts five rays (one through a revolved mesh's pole vertex could miss it);
+# 1.4: pears stand on a flattened base and strawberries lie on their side (both tipped over under a press)
 Split = Literal["train", "val", "test"]
 
 
