@@ -113,9 +113,9 @@ PRODUCE: dict[str, Kind] = {k.name: k for k in [
     _k("kiwi", "revolve", (60, 75), (48, 56), [
         ("unripe", 76, 86, (0.50, 0.38, 0.20), 0.30),
         ("ripe", 46, 60, (0.48, 0.36, 0.20), 0.30)], profile="ellipsoid"),
-    _k("strawberry", "revolve", (32, 45), (28, 38), [
+    _k("strawberry", "revolve", (32, 45), (28, 38), [  # lying: stood on its tip it tips over under a press
         ("fresh", 40, 55, (0.85, 0.10, 0.12), 0.25),
-        ("overripe", 25, 37, (0.60, 0.06, 0.08), 0.30)], profile="strawberry"),  # lying: stood on its tip it tips over under a press
+        ("overripe", 25, 37, (0.60, 0.06, 0.08), 0.30)], profile="strawberry"),
     _k("garlic", "revolve", (40, 50), (45, 60), [
         ("fresh", 85, 93, (0.93, 0.90, 0.85), 0.05),
         ("old", 75, 84, (0.88, 0.84, 0.75), 0.10)], profile="garlic", lying=False),
