@@ -15,6 +15,8 @@ class Detection(Message):
     centroid_px: tuple[float, float] = Field(description="(u, v) pixels")
     centroid_camera: Vector3 | None = Field(None, description="metres, camera frame")
     centroid_base: Vector3 | None = Field(None, description="metres, robot base frame")
+    top_base: Vector3 | None = Field(None, description="metres, robot base frame: the highest visible part, where"
+                                     " the probe presses (the centroid lies on the side the camera sees)")
 
 
 class DetectRequest(Message):

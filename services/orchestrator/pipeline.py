@@ -45,7 +45,7 @@ async def require_services(node: Node, services: tuple[str, ...] = REQUIRED_SERV
 
 
 async def _probe(node: Node, settings: OrchestratorSettings, detection: Detection, clock: StageClock) -> ArmResult:
-    probe = Probe(target=detection.centroid_base, sensor=settings.tactile_sensor,
+    probe = Probe(target=detection.top_base or detection.centroid_base, sensor=settings.tactile_sensor,
                   max_force_n=settings.probe_max_force_n)
     started = time.perf_counter()
     request = ArmCommandRequest(command=probe, timeout_s=settings.probe_timeout_s)

@@ -5,6 +5,8 @@
 2. Depth is the per-pixel median over 10 frames (the sensors service's DEPTH_FILTERED does this).
 3. The centroid is the coordinate-wise median of the inner mask's back-projected 3-D points, in the
    camera frame (OpenCV axes: x right, y down, z forward), then mapped with base_T_camera.
+
+`top` is where the probe presses: the highest visible part, not the centroid (see its docstring).
 """
 
 from __future__ import annotations
@@ -61,3 +63,25 @@ def centroid(mask: np.ndarray, depth: np.ndarray, camera: Pinhole, band_px: int 
 
 def to_base(point_camera: np.ndarray, base_T_camera: np.ndarray) -> np.ndarray:
     return base_T_camera[:3, :3] @ point_camera + base_T_camera[:3, 3]
+
+
+TOP_BAND_M = 0.004  # the top: visible points within this of the object's highest (base-frame z)
+
+
+def top(mask: np.ndarray, depth: np.ndarray, camera: Pinhole, base_T_camera: np.ndarray,
+        band_px: int = 5) -> np.ndarray | None:
+    """Where a press from above meets the object square on: the median (x, y) of the inner mask's points
+    within TOP_BAND_M of its highest, at that height (the 98th percentile, robust to depth noise), base frame.
+
+    Not the centroid: a camera looking down at a slant sees one side of a fruit, so the median of the
+    visible surface sits ~13 mm off the top towards the camera, on a slope. A press there reads hardness
+    badly: in the rig a lime read 86 for 69 Shore 00 from 8 mm off the top. None when no inner pixel has depth."""
+    inner = inner_mask(mask, band_px)
+    vs, us = np.nonzero(inner & (depth > 0))
+    if len(vs) == 0:
+        return None
+    points = backproject(us.astype(np.float64), vs.astype(np.float64), depth[vs, us].astype(np.float64), camera)
+    base = points @ base_T_camera[:3, :3].T + base_T_camera[:3, 3]
+    height = float(np.percentile(base[:, 2], 98))
+    near = base[base[:, 2] >= height - TOP_BAND_M]
+    return np.array([float(np.median(near[:, 0])), float(np.median(near[:, 1])), height])

@@ -55,6 +55,7 @@ class ObjectResult:
     iou: float
     error_mm: float | None  # None when not found
     centre_xy_mm: float | None  # horizontal offset of the centroid from the object's body centre
+    top_xy_mm: float | None = None  # the same for the press point (Detection.top_base)
 
     @property
     def success(self) -> bool:
@@ -130,8 +131,11 @@ def grade(result: EvalResult, frame: Frame, detections: list) -> None:
         c = detections[j].centroid_base
         estimate = np.array([c.x, c.y, c.z])
         centre = frame.centres[k]
+        press = detections[j].top_base
         result.objects.append(ObjectResult(kind, iou, float(np.linalg.norm(estimate - truth) * 1000),
-                                           float(np.hypot(estimate[0] - centre[0], estimate[1] - centre[1]) * 1000)))
+                                           float(np.hypot(estimate[0] - centre[0], estimate[1] - centre[1]) * 1000),
+                                           None if press is None else
+                                           float(np.hypot(press.x - centre[0], press.y - centre[1]) * 1000)))
     result.false_positives += len(detections) - len(used)
 
 
@@ -171,6 +175,7 @@ def summary(result: EvalResult) -> dict:
     overall = block(result.objects)
     errors = [o.error_mm for o in result.objects if o.error_mm is not None]
     offsets = [o.centre_xy_mm for o in result.objects if o.centre_xy_mm is not None]
+    top_offsets = [o.top_xy_mm for o in result.objects if o.top_xy_mm is not None]
     ms = statistics.median(result.frame_ms) if result.frame_ms else None
     min_success = min(v["success"] for v in per_kind.values()) if per_kind else 0.0
     return {"backend": result.backend, "model_id": result.model_id, "scenes": result.config.scenes,
@@ -178,6 +183,7 @@ def summary(result: EvalResult) -> dict:
             "centroid_error_median_mm": round(float(np.median(errors)), 2) if errors else None,
             "centroid_error_p90_mm": round(float(np.percentile(errors, 90)), 2) if errors else None,
             "centre_xy_offset_mm": round(float(np.mean(offsets)), 2) if offsets else None,
+            "top_xy_offset_mm": round(float(np.mean(top_offsets)), 2) if top_offsets else None,
             "false_positives_per_scene": round(result.false_positives / max(result.config.scenes, 1), 3),
             "ms_per_frame": round(ms, 1) if ms is not None else None, "min_success_per_kind": min_success,
             "per_kind": per_kind,

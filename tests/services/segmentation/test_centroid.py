@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from services.segmentation.centroid import Pinhole, backproject, centroid, inner_mask, to_base
+from services.segmentation.centroid import Pinhole, backproject, centroid, inner_mask, to_base, top
 from services.segmentation.evaluation import truth_centroid
 from services.sensors.depth import median_depth
 
@@ -64,9 +64,13 @@ def test_rendered_scene_centroids_match_rig_truth_within_3_mm() -> None:
         instance_map = masks.instance_map()
         base_T_camera, camera = world.camera_truth(), Pinhole(*world.intrinsics())
         tops = {t.name: t.position for t in world.truth()}
+        from sim_rig.press import top_of
+
+        above_com = {o.name: top_of(world, o.name) for o in world.scene.objects}
     finally:
         masks.close()
         world.close()
+    offsets = []
     for k, obj in enumerate(world.scene.objects):
         mask = instance_map == k + 1
         found = centroid(mask, depth, camera)
@@ -77,3 +81,10 @@ def test_rendered_scene_centroids_match_rig_truth_within_3_mm() -> None:
         # the visible surface lies on the object: within its footprint, above the table
         assert np.hypot(*(estimate[:2] - np.array(tops[obj.name][:2]))) < max(obj.length_mm, obj.width_mm) / 2000
         assert 0.0 < estimate[2] < 0.12
+        # the press point is the top: at its height, and near above the centre of mass (round fruit within a
+        # few mm; along the ridge of a long lying one within ~12 mm), where the centroid is ~10–20 mm off
+        press, truth_top = top(mask, depth, camera, base_T_camera), above_com[obj.name]
+        assert abs(press[2] - truth_top[2]) < 0.003, obj.name
+        assert np.hypot(*(press[:2] - truth_top[:2])) < 0.013, obj.name
+        offsets.append((np.hypot(*(press[:2] - truth_top[:2])), np.hypot(*(estimate[:2] - truth_top[:2]))))
+    assert np.mean([p for p, _ in offsets]) < np.mean([c for _, c in offsets]) / 2
