@@ -51,18 +51,28 @@ def backproject(us: np.ndarray, vs: np.ndarray, z: np.ndarray, camera: Pinhole) 
     return np.stack([(us - camera.cx) * z / camera.fx, (vs - camera.cy) * z / camera.fy, z], axis=1)
 
 
-def centroid(mask: np.ndarray, depth: np.ndarray, camera: Pinhole, band_px: int = 5) -> Centroid | None:
-    """The object's 3-D centroid in the camera frame; None when no inner pixel has a depth reading."""
-    inner = inner_mask(mask, band_px)
-    vs, us = np.nonzero(inner & (depth > 0))
+def inner_points(mask: np.ndarray, depth: np.ndarray, camera: Pinhole,
+                 band_px: int = 5) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """(u, v, camera-frame N×3 points) of the inner mask's pixels with depth; None when there are none."""
+    vs, us = np.nonzero(inner_mask(mask, band_px) & (depth > 0))
     if len(vs) == 0:
         return None
     points = backproject(us.astype(np.float64), vs.astype(np.float64), depth[vs, us].astype(np.float64), camera)
+    return us, vs, points
+
+
+def centroid(mask: np.ndarray, depth: np.ndarray, camera: Pinhole, band_px: int = 5) -> Centroid | None:
+    """The object's 3-D centroid in the camera frame; None when no inner pixel has a depth reading."""
+    found = inner_points(mask, depth, camera, band_px)
+    if found is None:
+        return None
+    us, vs, points = found
     return Centroid((float(np.median(us)), float(np.median(vs))), np.median(points, axis=0), len(vs))
 
 
 def to_base(point_camera: np.ndarray, base_T_camera: np.ndarray) -> np.ndarray:
-    return base_T_camera[:3, :3] @ point_camera + base_T_camera[:3, 3]
+    """A camera-frame point (3,) or points (N×3) in the base frame."""
+    return point_camera @ base_T_camera[:3, :3].T + base_T_camera[:3, 3]
 
 
 TOP_BAND_M = 0.004  # the top: visible points within this of the object's highest (base-frame z)
@@ -76,12 +86,10 @@ def top(mask: np.ndarray, depth: np.ndarray, camera: Pinhole, base_T_camera: np.
     Not the centroid: a camera looking down at a slant sees one side of a fruit, so the median of the
     visible surface sits ~13 mm off the top towards the camera, on a slope. A press there reads hardness
     badly: in the rig a lime read 86 for 69 Shore 00 from 8 mm off the top. None when no inner pixel has depth."""
-    inner = inner_mask(mask, band_px)
-    vs, us = np.nonzero(inner & (depth > 0))
-    if len(vs) == 0:
+    found = inner_points(mask, depth, camera, band_px)
+    if found is None:
         return None
-    points = backproject(us.astype(np.float64), vs.astype(np.float64), depth[vs, us].astype(np.float64), camera)
-    base = points @ base_T_camera[:3, :3].T + base_T_camera[:3, 3]
+    base = to_base(found[2], base_T_camera)
     height = float(np.percentile(base[:, 2], 98))
     near = base[base[:, 2] >= height - TOP_BAND_M]
     return np.array([float(np.median(near[:, 0])), float(np.median(near[:, 1])), height])

@@ -241,7 +241,7 @@ def _fruit_plan(index: int, rng: np.random.Generator) -> dict[str, Any]:
 # (any Shore 00) are drawn from 20–80 to even out the soft end.
 ARM_KINDS: tuple[str, ...] = ("cube", "sphere", "cylinder", "apple", "pear", "peach", "lemon", "orange", "potato",
                               "pepper", "carrot", "corn", "zucchini", "kiwi", "strawberry", "garlic")
-ARM_FRUIT_KINDS: tuple[str, ...] = ("mango", "lime", "tomato", "banana", "avocado")
+ARM_FRUIT_KINDS: tuple[str, ...] = tuple(dict.fromkeys(kind for kind, _ in FRUIT_GROUPS))
 ARM_PRESSES = 25
 
 
