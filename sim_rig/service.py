@@ -63,6 +63,9 @@ async def main(node: Node, settings: RigSettings | None = None) -> None:
         world.step(settings.control_dt_s)
         now = world.time
         arm.after_tick()
+        moving = world.arm is not None and not world.arm.controller.done  # fast mode slows the frames then
+        camera_hz = settings.camera_hz_moving if moving else settings.camera_hz
+        tactile_hz = settings.tactile_hz_moving if moving else settings.tactile_hz
         if world.arm is not None:
             if due(now, last["arm"], settings.arm_hz):
                 arm_state.put(arm.state(rig.stamp("base")))
@@ -70,12 +73,12 @@ async def main(node: Node, settings: RigSettings | None = None) -> None:
             if world.tactile is not None and due(now, last["wrench"], settings.arm_hz):  # the pad's wrench
                 wrench.put(arm.wrench(rig.stamp(settings.wrench_sensor), settings.wrench_sensor))
                 last["wrench"] = now
-        if world.tactile is not None and due(now, last["tactile"], settings.tactile_hz):
+        if world.tactile is not None and due(now, last["tactile"], tactile_hz):
             tactile.put(arm.tactile(rig.stamp(settings.tactile_sensor), settings.tactile_sensor))
             last["tactile"] = now
         if world.audio is not None:  # every tick: audio is a continuous stream
             audio.put(arm.audio(rig.stamp(settings.mic), settings.mic, settings.control_dt_s))
-        if due(now, last["camera"], settings.camera_hz):
+        if due(now, last["camera"], camera_hz):
             camera.put(rig.camera_frame())
             last["camera"] = now
         if due(now, last["clock"], settings.clock_hz):

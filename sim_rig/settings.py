@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Literal
 
-from pydantic import Field
+from pydantic import Field, model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 SCENES_DIR = Path(__file__).parent / "scenes"
@@ -28,3 +28,20 @@ class RigSettings(BaseSettings):
     tactile_sensor: str = "gelsight"
     wrench_sensor: str = "wrist"
     mic: str = "gripper"
+    # While the arm moves, nothing in TactEx looks (segmentation captures with the arm home, the probe
+    # takes its frames once a step has settled), yet the camera's renders are ~3/4 of the rig's wall time
+    # and every frame is decoded again downstream. Fast mode, which is for throughput, slows both streams
+    # during moves; each returns to its full rate on the first tick after the arm stops.
+    camera_hz_moving: float | None = Field(None, gt=0, description="camera rate while the arm moves; unset: "
+                                           "camera_hz in realtime mode, 2 in fast mode")
+    tactile_hz_moving: float | None = Field(None, gt=0, description="tactile rate while the arm moves; unset: "
+                                            "tactile_hz in realtime mode, 5 in fast mode")
+
+    @model_validator(mode="after")
+    def _rates_while_moving(self) -> RigSettings:
+        fast = self.mode == "fast"
+        if self.camera_hz_moving is None:
+            self.camera_hz_moving = min(self.camera_hz, 2.0) if fast else self.camera_hz
+        if self.tactile_hz_moving is None:
+            self.tactile_hz_moving = min(self.tactile_hz, 5.0) if fast else self.tactile_hz
+        return self

@@ -14,6 +14,7 @@ from schemas.topics import (
     RIG_ARM_STATE,
     RIG_ARM_STOP,
     RIG_AUDIO,
+    RIG_CAMERA,
     RIG_SCENE_LOAD,
     RIG_TACTILE,
     RIG_TRUTH_GET,
@@ -74,3 +75,29 @@ async def test_scene_without_an_arm_refuses_moves(rig: None, node: Node) -> None
     await node.call(RIG_SCENE_LOAD, SceneLoad(text="arm: null\nobjects: [{kind: lime, x: -0.1, y: -0.45}]"))
     with pytest.raises(Conflict, match="no arm"):
         await node.call(RIG_ARM_MOVE, RigArmMove(pose=above(0.3, 0.0, 0.2)), arm="main")
+
+
+async def test_fast_mode_renders_the_camera_slowly_while_the_arm_moves(rig: None, node: Node) -> None:
+    """2 Hz (simulated) during a move, back to 30 Hz on the first tick after it."""
+    frames = node.subscribe(RIG_CAMERA, camera="table", capacity=1000)
+    states = node.subscribe(RIG_ARM_STATE, arm="main", capacity=1000)
+    await asyncio.wait_for(frames.recv(), 10)  # both subscriptions match before the move starts
+    await asyncio.wait_for(states.recv(), 10)
+    moved = await node.call(RIG_ARM_MOVE, RigArmMove(pose=above(0.30, 0.10, 0.25), tool_down=True, speed_mps=0.05),
+                            arm="main")
+    assert moved.completed and moved.duration_s > 1.5
+    await asyncio.sleep(1.0)  # flat out: several simulated seconds at rest
+    moving = [s.stamp.t for s in _drain(states) if s.moving]
+    stamps = [f.stamp.t for f in _drain(frames)]
+    start, end = min(moving), max(moving)
+    during = [t for t in stamps if start + 0.05 < t < end]
+    after = [t for t in stamps if end < t <= end + 0.5]
+    assert len(during) <= (end - start) * 2.0 + 1
+    assert len(after) >= 10  # 30 Hz (every 5th tick of 8 ms: 25 Hz) once the arm is still
+
+
+def _drain(sub):  # noqa: ANN001, ANN202 - any subscriber, its messages
+    messages = []
+    while (message := sub.try_recv()) is not None:
+        messages.append(message)
+    return messages
