@@ -43,6 +43,9 @@ class Probe(Message):
     press_frames: int = Field(8, ge=1, le=32)
     max_force_n: float = Field(15.0, gt=0)
     sensor: str = "gelsight"
+    search_above_m: float | None = Field(None, ge=0, le=0.1, description="the stepped search starts this far above "
+                                         "`target`; unset: the arm service's setting. A caller aiming at the "
+                                         "object's measured top can start lower and save search steps")
 
 
 class DeltaStep(Message):

@@ -81,7 +81,9 @@ class Prober:
         """Fast down to just above the target, then search steps until the contact state says contact or the
         wrist force passes `contact_force_n` (each step is a guarded move: it halts where the force trips)."""
         s, motion = self.settings, self.motion
-        z = command.target.z + min(s.search_above_m, self.hover_height(command))
+        above = s.search_above_m if command.search_above_m is None else command.search_above_m
+        z = command.target.z + min(above, self.hover_height(command))
+        start = z
         bottom = self._bottom(command)
         speed = s.descent_speed_mps
         while True:
@@ -103,7 +105,7 @@ class Prober:
             speed = s.search_speed_mps
             if z < bottom - 1e-9:
                 raise NotFound(f"no contact within travel: searched {command.sensor} from "
-                               f"z = {command.target.z + s.search_above_m:.3f} m down to {bottom:.3f} m",
+                               f"z = {start:.3f} m down to {bottom:.3f} m",
                                details={"reason": "no_contact", "bottom_m": bottom})
 
     async def _press(self, command: Probe, contact_z: float, limit: float) -> list[PressFrame]:

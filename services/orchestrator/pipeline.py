@@ -45,8 +45,10 @@ async def require_services(node: Node, services: tuple[str, ...] = REQUIRED_SERV
 
 
 async def _probe(node: Node, settings: OrchestratorSettings, detection: Detection, clock: StageClock) -> ArmResult:
+    on_top = detection.top_base is not None  # the centroid lies 10-20 mm down the side: search from the default
     probe = Probe(target=detection.top_base or detection.centroid_base, sensor=settings.tactile_sensor,
-                  max_force_n=settings.probe_max_force_n)
+                  max_force_n=settings.probe_max_force_n,
+                  search_above_m=settings.probe_search_above_m if on_top else None)
     started = time.perf_counter()
     request = ArmCommandRequest(command=probe, timeout_s=settings.probe_timeout_s)
     result = await node.call(ARM_COMMAND, request, arm=settings.arm, timeout=settings.probe_timeout_s + 5)

@@ -16,5 +16,8 @@ class OrchestratorSettings(BaseSettings):
     arm: str = "main"
     tactile_sensor: str = "gelsight"
     probe_timeout_s: float = Field(120.0, gt=0, description="one probe, wall time (a loaded machine slows the rig)")
+    probe_search_above_m: float = Field(0.012, ge=0, le=0.1, description="the probe's search starts this far above "
+                                        "the detection's top (the arm's default, 30 mm, is for a target of unknown "
+                                        "accuracy); each 1 mm step saved is ~0.3 s of robot time")
     probe_max_force_n: float = Field(25.0, gt=0, description="a probe aborts above this wrist force; 2 mm into an "
                                                          "unripe banana (Shore 00 ~88) takes ~15 N")

@@ -137,6 +137,11 @@ async def test_probe_soft_and_hard_cubes_and_no_contact(bus: Bus, node: Node) ->
         print(f"probe Shore 00 {shore}: {press.duration_s:.2f} s simulated, contact {1000 * (top - contact_z):.2f} mm "
               f"below the top")
 
+    # Aimed at the top with a short search (as the orchestrator does), the same contact comes ~10 steps sooner.
+    close = (await command(node, Probe(target=Vector3(x=c.x, y=c.y, z=top), search_above_m=0.005))).press
+    assert close.contact_pose.position.z == pytest.approx(contact_z, abs=0.0011)
+    assert close.duration_s < press.duration_s - 1.5, (close.duration_s, press.duration_s)
+
     # A press that would pass the command's force limit is aborted, and the gel backs off to hover.
     with pytest.raises(Conflict, match="over the limit 1 N"):  # a Shore 95 press peaks at a few N
         await command(node, Probe(target=Vector3(x=c.x, y=c.y, z=c.z), max_force_n=1.0))
