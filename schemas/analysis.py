@@ -46,7 +46,8 @@ class ParseRejection(Message):
 
 class ObjectReport(Message):
     kind: str
-    position_base: Vector3 | None = Field(None, description="metres, robot base frame; None when not found")
+    position_base: Vector3 | None = Field(None, description="metres, robot base frame: the detection's top, where "
+                                          "the probe pressed (its centroid without one); None when not found")
     shore00: float | None = None
     uncertainty: float | None = None
     ripeness: str | None = None

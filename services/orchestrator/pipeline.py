@@ -19,7 +19,7 @@ from schemas.hardness import HardnessRequest
 from schemas.perception import Detection, DetectRequest
 from schemas.topics import ARM_COMMAND, DETECT, HARDNESS, LLM_ANSWER, LLM_PARSE
 from services.core import InternalError, Node, ServiceError, ServiceUnavailable
-from services.orchestrator.selection import press_order, select
+from services.orchestrator.selection import press_order, select, where
 from services.orchestrator.settings import OrchestratorSettings
 from services.orchestrator.timings import StageClock
 
@@ -45,8 +45,8 @@ async def require_services(node: Node, services: tuple[str, ...] = REQUIRED_SERV
 
 
 async def _probe(node: Node, settings: OrchestratorSettings, detection: Detection, clock: StageClock) -> ArmResult:
-    on_top = detection.top_base is not None  # the centroid lies 10-20 mm down the side: search from the default
-    probe = Probe(target=detection.top_base or detection.centroid_base, sensor=settings.tactile_sensor,
+    on_top = detection.top_base is not None  # from a centroid, the top may be far above: search from the default
+    probe = Probe(target=where(detection), sensor=settings.tactile_sensor,
                   max_force_n=settings.probe_max_force_n,
                   search_above_m=settings.probe_search_above_m if on_top else None)
     started = time.perf_counter()
@@ -60,7 +60,7 @@ async def _probe(node: Node, settings: OrchestratorSettings, detection: Detectio
 
 async def _touch(node: Node, settings: OrchestratorSettings, detection: Detection, clock: StageClock) -> ObjectReport:
     """Probe one object and estimate its hardness; a failure becomes the report's `error`."""
-    found = ObjectReport(kind=detection.label, position_base=detection.centroid_base, score=detection.score)
+    found = ObjectReport(kind=detection.label, position_base=where(detection), score=detection.score)
     try:
         result = await _probe(node, settings, detection, clock)
     except ServiceError as exc:
@@ -105,7 +105,7 @@ async def analyze(node: Node, settings: OrchestratorSettings, request: AnalysisR
     arm_gone: str | None = None
     for i, detection in enumerate(targets):
         if arm_gone:
-            reports.append(ObjectReport(kind=detection.label, position_base=detection.centroid_base,
+            reports.append(ObjectReport(kind=detection.label, position_base=where(detection),
                                         score=detection.score, error=arm_gone))
             continue
         await report("touch", 0.15 + 0.75 * i / len(targets), f"pressing {detection.label} {i + 1}/{len(targets)}")

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from schemas.analysis import AnalysisPlan, ObjectReport
+from schemas.base import Vector3
 from schemas.perception import Detection
 
 
@@ -46,3 +47,9 @@ def press_order(targets: list[Detection]) -> list[Detection]:
         todo.remove(nearest)
         path.append(nearest)
     return path
+
+
+def where(detection: Detection) -> Vector3 | None:
+    """Where the object is and is pressed: its top. On round fruit the top lies 1-3 mm from the point above
+    the centre of mass; the TactEx centroid lies 10-20 mm towards the oblique camera, down the side."""
+    return detection.top_base or detection.centroid_base

@@ -7,7 +7,7 @@ import numpy as np
 from schemas.analysis import AnalysisPlan, PlannedObject
 from schemas.base import Vector3
 from schemas.perception import Detection
-from services.orchestrator.selection import press_order, select
+from services.orchestrator.selection import press_order, select, where
 
 
 def det(label: str, score: float, x: float, y: float, base: bool = True) -> Detection:
@@ -46,3 +46,11 @@ def test_press_order_is_a_nearest_neighbour_path() -> None:
     a, b, c = det("a", 1, 0.0, 0.0), det("b", 1, 0.3, 0.0), det("c", 1, 0.1, 0.0)
     assert [d.label for d in press_order([a, b, c])] == ["a", "c", "b"]
     assert press_order([]) == []
+
+
+def test_an_object_is_where_its_top_is_else_at_its_centroid() -> None:
+    lime = det("lime", 0.9, -0.1, -0.4)
+    assert where(lime) == lime.centroid_base
+    top = Vector3(x=-0.11, y=-0.41, z=0.045)
+    assert where(lime.model_copy(update={"top_base": top})) == top
+    assert where(det("banana", 0.8, 0.0, 0.0, base=False)) is None
