@@ -46,8 +46,9 @@ class ParseRejection(Message):
 
 class ObjectReport(Message):
     kind: str
-    position_base: Vector3 | None = Field(None, description="metres, robot base frame: the detection's top, where "
-                                          "the probe pressed (its centroid without one); None when not found")
+    position_base: Vector3 | None = Field(None, description="metres, robot base frame: the detection's top, or its "
+                                          "centroid where the two lie over 25 mm apart (a long object) or there "
+                                          "is no top; None when not found")
     shore00: float | None = None
     uncertainty: float | None = None
     ripeness: str | None = None

@@ -46,7 +46,7 @@ async def require_services(node: Node, services: tuple[str, ...] = REQUIRED_SERV
 
 async def _probe(node: Node, settings: OrchestratorSettings, detection: Detection, clock: StageClock) -> ArmResult:
     on_top = detection.top_base is not None  # from a centroid, the top may be far above: search from the default
-    probe = Probe(target=where(detection), sensor=settings.tactile_sensor,
+    probe = Probe(target=detection.top_base or detection.centroid_base, sensor=settings.tactile_sensor,
                   max_force_n=settings.probe_max_force_n,
                   search_above_m=settings.probe_search_above_m if on_top else None)
     started = time.perf_counter()

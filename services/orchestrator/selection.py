@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from schemas.analysis import AnalysisPlan, ObjectReport
@@ -49,7 +50,15 @@ def press_order(targets: list[Detection]) -> list[Detection]:
     return path
 
 
+TOP_NEAR_CENTROID_M = 0.025  # round fruit: 10-20 mm apart; a carrot's thick end: ~50 mm from its middle
+
+
 def where(detection: Detection) -> Vector3 | None:
-    """Where the object is and is pressed: its top. On round fruit the top lies 1-3 mm from the point above
-    the centre of mass; the TactEx centroid lies 10-20 mm towards the oblique camera, down the side."""
-    return detection.top_base or detection.centroid_base
+    """Where the object is: its top, unless that lies far from the centroid. On compact objects the top is
+    1-4 mm from the point above the centre, the TactEx centroid 9-19 mm towards the oblique camera; on a
+    long tapered one (a carrot) the ridge peaks near one end, and the centroid is the better guess."""
+    top, centre = detection.top_base, detection.centroid_base
+    if top is None or centre is None:
+        return centre
+    near = math.hypot(top.x - centre.x, top.y - centre.y) <= TOP_NEAR_CENTROID_M
+    return top if near else centre
