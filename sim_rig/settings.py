@@ -9,6 +9,7 @@ from pydantic import Field, model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 SCENES_DIR = Path(__file__).parent / "scenes"
+FAST_CAMERA_HZ_MOVING, FAST_TACTILE_HZ_MOVING = 2.0, 5.0  # fast mode's defaults while the arm moves
 
 
 class RigSettings(BaseSettings):
@@ -41,7 +42,7 @@ class RigSettings(BaseSettings):
     def _rates_while_moving(self) -> RigSettings:
         fast = self.mode == "fast"
         if self.camera_hz_moving is None:
-            self.camera_hz_moving = min(self.camera_hz, 2.0) if fast else self.camera_hz
+            self.camera_hz_moving = min(self.camera_hz, FAST_CAMERA_HZ_MOVING) if fast else self.camera_hz
         if self.tactile_hz_moving is None:
-            self.tactile_hz_moving = min(self.tactile_hz, 5.0) if fast else self.tactile_hz
+            self.tactile_hz_moving = min(self.tactile_hz, FAST_TACTILE_HZ_MOVING) if fast else self.tactile_hz
         return self

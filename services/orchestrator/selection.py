@@ -54,8 +54,8 @@ TOP_NEAR_CENTROID_M = 0.025  # round fruit: 10-20 mm apart; a carrot's thick end
 
 
 def where(detection: Detection) -> Vector3 | None:
-    """Where the object is: its top, unless that lies far from the centroid. On compact objects the top is
-    1-4 mm from the point above the centre, the TactEx centroid 9-19 mm towards the oblique camera; on a
+    """Where the object is: its top, unless that lies far from the centroid. On 12 of 18 kinds the top is
+    1-4 mm from the point above the centre, the TactEx centroid 5-19 mm towards the oblique camera; on a
     long tapered one (a carrot) the ridge peaks near one end, and the centroid is the better guess."""
     top, centre = detection.top_base, detection.centroid_base
     if top is None or centre is None:
