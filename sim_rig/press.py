@@ -4,18 +4,32 @@ view`, the rig benchmark and datasets. The probe that services/arm runs over the
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import mujoco
 import numpy as np
 
+from services.arm.backends.sim import SimConfig, profile_s
+from services.arm.settings import ArmSettings
 from services.tactile.metrics import detect_markers, is_contact, marker_displacement, ssim_volume
 from sim_rig.control.cartesian import tool_down
+from sim_rig.devices import pad_wrench
 from sim_rig.touch import OBJECT_GROUP
 from sim_rig.world import World
 
 STEP_MM = 0.25
 SEARCH_STEP_MM = 1.0
 HOVER_M = 0.02
+# The arm service's search also stops where the wrist force passes this (a soft fruit on its side loads the
+# wrist before it moves 2 px of markers); without it, presses went on 2 mm deeper and rolled strawberries away.
+CONTACT_FORCE_N: float = ArmSettings.model_fields["contact_force_n"].default
+# ... and takes a move as over once its profile time has passed and the joints rest for two of the rig's
+# 50 Hz state samples (services/arm/backends/sim.py), not after the controller's 1.5 s settle timeout:
+# held against a fruit that long, presses rolled it out from under the pad.
+STATE_DT_S = 0.02
+STILL_RAD_S: float = SimConfig.model_fields["still_rad_s"].default
+ACCEL_MPS2: float = SimConfig.model_fields["accel_mps2"].default
+FRAME_WAIT_S = 1 / 30  # the next frame of the rig's 30 Hz GelSight stream
 
 
 @dataclass
@@ -24,6 +38,7 @@ class Press:
     frames: list[np.ndarray]
     depths_mm: list[float]  # commanded depth below the object's top
     sim_s: float
+    contact: Literal["gel", "force"] | None  # what ended the search: TactEx's rule, the wrist force, or neither
 
 
 def top_of(world: World, name: str) -> np.ndarray:
@@ -50,14 +65,28 @@ def top_of(world: World, name: str) -> np.ndarray:
     return np.array([x, y, max(heights)])
 
 
-def _go(world: World, position: np.ndarray, speed: float | None = None) -> None:
+def _go(world: World, position: np.ndarray, speed: float | None = None, max_force_n: float | None = None) -> bool:
+    """Move the pad to `position` and wait until the arm service would call the move over; with
+    `max_force_n`, a guarded move that halts where the pad's force passes it. True when it halted so."""
     controller = world.arm.controller
     limits = None if speed is None else type(controller.limits)(speed, controller.limits.linear_accel,
                                                                 controller.limits.angular_speed,
                                                                 controller.limits.angular_accel)
+    start = controller.site_pose(measured=True).translation()
     controller.move_to(tool_down(position), limits=limits)
+    settle_after = world.time + profile_s(float(np.linalg.norm(np.asarray(position) - start)),
+                                          (limits or controller.limits).linear_speed, ACCEL_MPS2)
+    still = 0
     while not controller.done:
-        world.step(controller.control_dt * 5)
+        world.step(STATE_DT_S)
+        if max_force_n is not None and np.linalg.norm(pad_wrench(world.model, world.data)[0]) > max_force_n:
+            controller.stop()
+            return True
+        at_rest = float(np.abs(world.arm.joint_state()[2]).max()) < STILL_RAD_S
+        still = still + 1 if world.time >= settle_after and at_rest else 0
+        if still >= 2:
+            break
+    return False
 
 
 def _in_contact(reference: np.ndarray, reference_markers: np.ndarray, image: np.ndarray) -> bool:
@@ -66,8 +95,9 @@ def _in_contact(reference: np.ndarray, reference_markers: np.ndarray, image: np.
 
 
 def press(world: World, name: str, frames: int = 8, max_search_mm: float = 12.0) -> Press:
-    """TactEx's collection: a reference above the object, 1 mm steps down until TactEx's contact rule
-    fires (SSIM ≤ 0.96 and marker displacement ≥ 2 px), then `frames` frames 0.25 mm apart from there."""
+    """TactEx's collection as the arm service runs it: a reference above the object, 1 mm steps down until
+    TactEx's contact rule fires (SSIM ≤ 0.96 and marker displacement ≥ 2 px) or the pad's force passes
+    `CONTACT_FORCE_N` (the step halts there), then `frames` frames 0.25 mm apart from there."""
     if world.arm is None or world.tactile is None:
         raise ValueError("pressing needs a scene with the GelSight arm")
     start = world.time
@@ -76,20 +106,25 @@ def press(world: World, name: str, frames: int = 8, max_search_mm: float = 12.0)
     reference = world.tactile.frame().image
     reference_markers = detect_markers(reference)
     depth = -SEARCH_STEP_MM * 3  # start the search just above the surface
-    while depth < max_search_mm:
+    contact = None
+    while depth < max_search_mm and contact is None:
         depth += SEARCH_STEP_MM
-        _go(world, top + [0, 0, -depth / 1000], speed=0.02)
-        if _in_contact(reference, reference_markers, world.tactile.frame().image):
+        if _go(world, top + [0, 0, -depth / 1000], speed=0.02, max_force_n=CONTACT_FORCE_N):
+            depth = (top[2] - world.arm.controller.site_pose(measured=True).translation()[2]) * 1000
+            contact = "force"
             break
+        world.step(FRAME_WAIT_S)
+        if _in_contact(reference, reference_markers, world.tactile.frame().image):
+            contact = "gel"
     images, depths = [], []
     for i in range(frames):
         target = depth + i * STEP_MM
         _go(world, top + [0, 0, -target / 1000], speed=0.01)
-        world.step(0.05)  # let the contact settle, as the real probe pauses
+        world.step(FRAME_WAIT_S)
         images.append(world.tactile.frame().image)
         depths.append(target)
     _go(world, top + [0, 0, HOVER_M])
-    return Press(reference, images, depths, world.time - start)
+    return Press(reference, images, depths, world.time - start, contact)
 
 
 def tap(world: World, name: str, speed: float = 0.1, listen_s: float = 0.4) -> np.ndarray:

@@ -80,3 +80,20 @@ def test_a_press_does_not_tip_the_fruit_over(kind: str) -> None:
     assert got.depths_mm[0] < 8  # the rule fired well before the search's 12 mm end
     assert marker_displacement(detect_markers(reference), detect_markers(first)) >= 2.0
     assert tilt_deg < 20, tilt_deg
+
+
+@pytest.mark.parametrize("yaw_deg", [30, 120])
+def test_a_lying_strawberry_stays_under_the_pad(yaw_deg: float) -> None:
+    """press() steps on as the arm service does (a step is over once the joints rest): held through the
+    controller's 1.5 s settle timeout at every step, lying strawberries rolled 10-20 mm away and the later
+    frames lost the contact, which the product's presses never saw."""
+    world = World(Scene(seed=3, objects=[SceneObject(kind="strawberry", ripeness="overripe", x=-0.05, y=-0.50,
+                                                     yaw_deg=yaw_deg)]))
+    world.settle(1.0)
+    body = world.model.body("strawberry_0").id
+    before = world.data.xipos[body].copy()
+    got = press(world, "strawberry_0")
+    moved_mm = float(np.linalg.norm(world.data.xipos[body][:2] - before[:2])) * 1000
+    ssim = [ssim_volume(got.reference, frame) for frame in got.frames]
+    assert moved_mm < 5, moved_mm
+    assert ssim[-1] < ssim[0]  # deeper is more contact, not less

@@ -23,10 +23,13 @@ from sim_rig.tactile.shapes import Box, Cylinder, Ellipsoid, Shape, Sphere
 if TYPE_CHECKING:
     from sim_rig.scene import SceneObject
 
-GENERATOR_VERSION = "1.4.0"  # 1.1: arm presses aim above the centre of mass (sim_rig.press.top_of);
+GENERATOR_VERSION = "1.5.0"  # 1.1: arm presses aim above the centre of mass (sim_rig.press.top_of);
 # 1.2: the gel pad contact yields (~1 N/mm pairs, sim_rig.world.pad_timeconst), so arm presses deepen as commanded;
 # 1.3: hardness-arm; top_of casts five rays (one through a revolved mesh's pole vertex could miss it);
 # 1.4: pears stand on a flattened base and strawberries lie on their side (both tipped over under a press)
+# 1.5: arm presses run as the arm service's probe does: the search also stops at 2 N wrist force, and a step
+#      is over once the joints rest, not after the controller's 1.5 s settle timeout (pressed that long,
+#      lying strawberries rolled 10-20 mm out from under the pad)
 Split = Literal["train", "val", "test"]
 
 
@@ -265,7 +268,7 @@ def _arm_objects(kinds: tuple[str, ...]) -> Callable[[int, np.random.Generator],
 
 
 def _arm_render(spec: PressSpec) -> Rendered:
-    from services.tactile.metrics import detect_markers, is_contact, marker_displacement, ssim_volume
+    from services.tactile.metrics import ssim_volume
     from sim_rig.press import press
     from sim_rig.scene import Scene
     from sim_rig.world import World
@@ -279,11 +282,11 @@ def _arm_render(spec: PressSpec) -> Rendered:
     finally:
         world.close()
     ssim = [ssim_volume(got.reference, f) for f in got.frames]
-    # press() gives up silently at its search limit (a rolling fruit can slip from under the pad): say so
-    fired = is_contact(ssim[0], marker_displacement(detect_markers(got.reference), detect_markers(got.frames[0])))
+    # press() takes its frames at its search limit when nothing found contact (a fruit slipped from under
+    # the pad): say so. Contact by the wrist force counts, as it does for the arm service's probe.
     return Rendered(got.reference, got.frames, {
-        "depths_mm": [_r(d, 4) for d in got.depths_mm], "ssim": ssim, "contact_fired": bool(fired),
-        "contact_rule": "tactex", "sim_s": _r(got.sim_s)})
+        "depths_mm": [_r(d, 4) for d in got.depths_mm], "ssim": ssim, "contact_fired": got.contact is not None,
+        "contact_by": got.contact, "contact_rule": "tactex+force", "sim_s": _r(got.sim_s)})
 
 
 GENERATORS: dict[str, Generator] = {g.name: g for g in (
