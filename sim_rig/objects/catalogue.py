@@ -55,8 +55,16 @@ class Kind:
         raise CatalogueError(f"{self.name} has no ripeness stage {name!r}; stages: {[s.name for s in self.stages]}")
 
 
+# A standing revolved mesh otherwise rests on its bottom pole vertex, a point 3 mm below its first ring:
+# it balanced there a second or two, then tipped and rolled (a settled orange went 60 mm in 15 s, away
+# from where the camera had seen it). Real fruit flatten a little under their weight.
+STANDING_BASE = 0.05
+
+
 def _k(name: str, shape: Shape, length: tuple[float, float], width: tuple[float, float],
        stages: list[tuple[str, float, float, tuple[float, float, float], float]], **kw: object) -> Kind:
+    if kw.get("lying") is False:
+        kw.setdefault("flat_base", STANDING_BASE)
     return Kind(name, shape, length, width, tuple(Stage(s, (lo, hi), rgb, spots) for s, lo, hi, rgb, spots in stages),
                 **kw)  # type: ignore[arg-type]
 

@@ -24,6 +24,21 @@ def test_every_kind_builds_and_rests_without_instability(name: str) -> None:
     assert 0.0 < end[2] < 0.15, "fell through the table or floats"
 
 
+def test_standing_produce_stays_where_it_landed() -> None:
+    """Standing on their pole vertex, round kinds balanced a second, then tipped and rolled: 3-8 mm in these
+    10 s, and an orange of scenario Sc2 60 mm in 15 s, gone from where the camera had seen it."""
+    kinds = ["orange", "apple", "peach", "tomato", "pepper", "garlic"]
+    objects = [SceneObject(kind=k, x=-0.25 + 0.07 * i, y=-0.45 - 0.12 * (i % 2), yaw_deg=37 * i)
+               for i, k in enumerate(kinds)]
+    world = World(Scene(seed=4, objects=objects))
+    world.step(1.0)
+    landed = {k: world.data.xipos[world.model.body(f"{k}_0").id][:2].copy() for k in kinds}
+    world.step(10.0)
+    drift_mm = {k: float(np.linalg.norm(world.data.xipos[world.model.body(f"{k}_0").id][:2] - landed[k])) * 1000
+                for k in kinds}
+    assert max(drift_mm.values()) < 1.0, drift_mm
+
+
 def test_truth_matches_the_scene_file() -> None:
     scene = generate(21, 5)
     world = World(scene)
