@@ -14,6 +14,7 @@ from services.arm.settings import ArmSettings
 from services.tactile.metrics import detect_markers, is_contact, marker_displacement, ssim_volume
 from sim_rig.control.cartesian import tool_down
 from sim_rig.devices import pad_wrench
+from sim_rig.settings import RigSettings
 from sim_rig.touch import OBJECT_GROUP
 from sim_rig.world import World
 
@@ -26,10 +27,10 @@ CONTACT_FORCE_N: float = ArmSettings.model_fields["contact_force_n"].default
 # ... and takes a move as over once its profile time has passed and the joints rest for two of the rig's
 # 50 Hz state samples (services/arm/backends/sim.py), not after the controller's 1.5 s settle timeout:
 # held against a fruit that long, presses rolled it out from under the pad.
-STATE_DT_S = 0.02
+STATE_DT_S = 1 / RigSettings.model_fields["arm_hz"].default
 STILL_RAD_S: float = SimConfig.model_fields["still_rad_s"].default
 ACCEL_MPS2: float = SimConfig.model_fields["accel_mps2"].default
-FRAME_WAIT_S = 1 / 30  # the next frame of the rig's 30 Hz GelSight stream
+FRAME_WAIT_S = 1 / RigSettings.model_fields["tactile_hz"].default  # the next frame of the rig's GelSight stream
 
 
 @dataclass
@@ -112,7 +113,7 @@ def press(world: World, name: str, frames: int = 8, max_search_mm: float = 12.0)
         if _go(world, top + [0, 0, -depth / 1000], speed=0.02, max_force_n=CONTACT_FORCE_N):
             depth = (top[2] - world.arm.controller.site_pose(measured=True).translation()[2]) * 1000
             contact = "force"
-            break
+            break  # the force found contact: no frame wait, no gel check
         world.step(FRAME_WAIT_S)
         if _in_contact(reference, reference_markers, world.tactile.frame().image):
             contact = "gel"
