@@ -25,8 +25,8 @@ def test_every_kind_builds_and_rests_without_instability(name: str) -> None:
 
 
 def test_standing_produce_stays_where_it_landed() -> None:
-    """Standing on their pole vertex, round kinds balanced a second, then tipped and rolled: 3-8 mm in these
-    10 s, and an orange of scenario Sc2 60 mm in 15 s, gone from where the camera had seen it."""
+    """Standing on their pole vertex, round kinds balanced a second, then tipped and rolled: up to 8 mm in these
+    10 s (apple 0), and an orange of scenario Sc2 60 mm in 15 s, gone from where the camera had seen it."""
     kinds = ["orange", "apple", "peach", "tomato", "pepper", "garlic"]
     objects = [SceneObject(kind=k, x=-0.25 + 0.07 * i, y=-0.45 - 0.12 * (i % 2), yaw_deg=37 * i)
                for i, k in enumerate(kinds)]
