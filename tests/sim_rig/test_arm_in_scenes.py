@@ -85,7 +85,7 @@ def test_a_press_does_not_tip_the_fruit_over(kind: str) -> None:
 @pytest.mark.parametrize("yaw_deg", [30, 120])
 def test_a_lying_strawberry_stays_under_the_pad(yaw_deg: float) -> None:
     """press() steps on as the arm service does (a step is over once the joints rest): held through the
-    controller's 1.5 s settle timeout at every step, lying strawberries rolled 10-20 mm away and the later
+    controller's 1.5 s settle timeout at every step, lying strawberries rolled 10-25 mm away and the later
     frames lost the contact, which the product's presses never saw."""
     world = World(Scene(seed=3, objects=[SceneObject(kind="strawberry", ripeness="overripe", x=-0.05, y=-0.50,
                                                      yaw_deg=yaw_deg)]))

@@ -29,7 +29,7 @@ GENERATOR_VERSION = "1.5.0"  # 1.1: arm presses aim above the centre of mass (si
 # 1.4: pears stand on a flattened base and strawberries lie on their side (both tipped over under a press)
 # 1.5: arm presses run as the arm service's probe does: the search also stops at 2 N wrist force, and a step
 #      is over once the joints rest, not after the controller's 1.5 s settle timeout (pressed that long,
-#      lying strawberries rolled 10-20 mm out from under the pad); standing round kinds rest on a flat base
+#      lying strawberries rolled 10-25 mm out from under the pad); standing round kinds rest on a flat base
 #      (sim_rig.objects.catalogue.STANDING_BASE), not on their pole vertex
 Split = Literal["train", "val", "test"]
 
