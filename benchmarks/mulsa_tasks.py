@@ -5,10 +5,12 @@
 Packing, per base: the spectral centroid of what peg–bump contact adds to the base microphone (power
 spectrum of the contact steps less that of free motion; hard vs soft slope must differ clearly), the
 left pad's gel shear on bump contact vs free motion (change from the episode's first frame), expert
-success and wall time per episode. Pouring: pour error per start weight (60/100 g; 110/120 g with the
-fixed cup shifted 7.5 mm as in the test condition), the cup microphone's air-column pitch per fill bin
-(must rise), wall time per episode. Wall times are for the recorded configuration (96×128 images and
-tactile, 44.1 kHz audio: the "fast mode" datasets use).
+success and wall time per episode; the signed pad shear at first contact (the one tactile cue that tells
+the back bump from the left one); and the peak wrist force when the expert reacts one step late (how
+much reaction margin the arm's force limit leaves a policy). Pouring: pour error per start weight
+(60/100 g; 110/120 g with the fixed cup shifted 7.5 mm as in the test condition), the cup microphone's
+air-column pitch per fill bin (must rise), wall time per episode. Wall times are for the recorded
+configuration (96×128 images and tactile, 44.1 kHz audio: the "fast mode" datasets use).
 """
 
 from __future__ import annotations
@@ -20,7 +22,9 @@ import time
 
 import numpy as np
 
+from services.arm.settings import ArmSettings
 from services.core import reports as results
+from services.mulsa.actions import packing_label
 from sim_rig.audio.events import air_column_hz
 from sim_rig.audio.features import dominant_frequency, stft_power
 from sim_rig.tasks.packing import BASE_KINDS, PackingExpert, PackingTask
@@ -31,19 +35,31 @@ RATE = 44100
 TARGET_PACKING_S, TARGET_POURING_S, TARGET_SUCCESS, TARGET_POUR_G = 60.0, 120.0, 0.98, 0.5
 
 
-def packing_episode(kind: str, seed: int) -> dict:
+PUSH_DOWN = packing_label(1, 1, 0)
+
+
+def packing_episode(kind: str, seed: int, late_steps: int = 0) -> dict:
+    """One expert episode; with `late_steps` the expert keeps pushing down that many steps after the first
+    touch before it reacts (a policy that notices the contact late)."""
     t0 = time.perf_counter()
     task = PackingTask(kind, seed)
     first = task.reset()
     expert = PackingExpert(task)
     contact_audio, free_audio, contact_shear, free_shear = [], [], [], []
+    first_contact_shear, peak_force, late = None, 0.0, late_steps
     while True:
-        result = task.step(expert.act())
+        action = expert.act()
+        if expert.touched and late > 0:
+            action, late = PUSH_DOWN, late - 1
+        result = task.step(action)
         obs = result.observation
+        peak_force = max(peak_force, float(np.linalg.norm(task.rig.held_wrench()[0])))
         change = float(np.linalg.norm(obs.shear_mm - first.shear_mm))
         if result.info["bump_force_n"] > 0.3:
             contact_audio.append(obs.audio[1])
             contact_shear.append(change)
+            if first_contact_shear is None:
+                first_contact_shear = obs.shear_mm - first.shear_mm
         elif not expert.touched:
             free_audio.append(obs.audio[1])
             free_shear.append(change)
@@ -52,7 +68,7 @@ def packing_episode(kind: str, seed: int) -> dict:
     task.close()
     return {"success": bool(result.success), "seconds": time.perf_counter() - t0, "steps": task.steps,
             "contact_audio": contact_audio, "free_audio": free_audio, "contact_shear": contact_shear,
-            "free_shear": free_shear}
+            "free_shear": free_shear, "first_contact_shear_mm": first_contact_shear, "peak_force_n": peak_force}
 
 
 def contact_centroid(contact: list[np.ndarray], free: list[np.ndarray], n_fft: int = 2048,
@@ -152,6 +168,18 @@ def main() -> int:
                      "", "info"))
         rows.append(("  pad shear change: bump contact / free motion (mm)", f"{contact:.3f} / {free:.3f}",
                      "contact > free", "PASS" if contact > free else "FAIL"))
+        firsts = np.array([e["first_contact_shear_mm"] for e in eps if e["first_contact_shear_mm"] is not None])
+        figures.setdefault("first_contact_shear_um", {})[kind] = [[round(float(v), 1) for v in f * 1e3] for f in firsts]
+        rows.append(("  pad shear at first contact, x / y per episode (µm)",
+                     ", ".join(f"{f[0] * 1e3:+.0f} / {f[1] * 1e3:+.0f}" for f in firsts), "", "info"))
+        if kind != "soft_slanted":  # the soft slope's expert never reacts: it pushes through
+            limit = ArmSettings().max_force_n
+            on_time = max(e["peak_force_n"] for e in eps)
+            late = max(packing_episode(kind, seed, late_steps=1)["peak_force_n"] for seed in range(args.per_base))
+            figures.setdefault("peak_wrist_force_n", {})[kind] = {"on_time": round(on_time, 1),
+                                                                 "one_step_late": round(late, 1)}
+            rows.append((f"  peak wrist force, expert on time / one step late (N; arm limit {limit:g})",
+                         f"{on_time:.1f} / {late:.1f}", "", "info"))
     ratio = figures["contact_centroid_hz"]["hard_slanted"] / max(figures["contact_centroid_hz"]["soft_slanted"], 1.0)
     figures["hard_soft_centroid_ratio"] = round(ratio, 2)
     rows.append(("hard / soft slope contact centroid", f"{ratio:.1f}x", ">= 2x", "PASS" if ratio >= 2 else "FAIL"))
