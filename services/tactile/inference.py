@@ -37,8 +37,9 @@ class HardnessEstimator:
         self.mc_samples = mc_samples
 
     @classmethod
-    def load(cls, model_dir: Path | None, mc_samples: int) -> HardnessEstimator:
-        predictor = HardnessPredictor.default() if model_dir is None else HardnessPredictor.load(model_dir)
+    def load(cls, model_dir: Path | None, mc_samples: int, mirror: bool | None = None) -> HardnessEstimator:
+        predictor = (HardnessPredictor.default(mirror) if model_dir is None
+                     else HardnessPredictor.load(model_dir, mirror=mirror))
         return cls(predictor, mc_samples)
 
     @property

@@ -18,7 +18,7 @@ async def main(node: Node, settings: TactileSettings | None = None) -> None:
     settings = settings or TactileSettings()
     detector = ContactDetector()
     # Loaded once, before main's first await: the service counts as alive only once it can answer.
-    estimator = HardnessEstimator.load(settings.model_dir, settings.mc_samples)
+    estimator = HardnessEstimator.load(settings.model_dir, settings.mc_samples, settings.mirror_average)
     waiting: list[asyncio.Future] = []  # reference requests waiting for the next frame
     state = node.publisher(CONTACT_STATE, sensor=settings.sensor)
 

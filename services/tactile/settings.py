@@ -16,3 +16,5 @@ class TactileSettings(BaseSettings):
     model_dir: Path | None = Field(None, description="hardness model folder (weights.pt + card.json); "
                                                   "None: the shipped CPU default")
     mc_samples: int = Field(16, ge=1, le=256, description="MC-dropout passes behind the uncertainty")
+    mirror_average: bool | None = Field(None, description="read a press as the mean over it and its left-right "
+                                        "mirror; None: when the model was trained on flipped presses")

@@ -21,6 +21,12 @@ class Augmentation:
     hflip: bool = True
     vflip: bool = False
 
+    @property
+    def mirror_reading(self) -> bool:
+        """Read a press as the mean over it and its left-right mirror (`sequences.mirror_mean`): right for a
+        model trained on flipped presses, which is meant to treat the two alike."""
+        return self.hflip
+
     def __call__(self, x: torch.Tensor, generator: torch.Generator) -> torch.Tensor:
         """B×T×3×H×W in [0, 1] → augmented copy; each sequence gets its own draw."""
         b = x.shape[0]

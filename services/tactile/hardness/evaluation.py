@@ -42,7 +42,7 @@ def on_split(folder: Path | str, data_root: Path | str, split: str | None = "tes
     not_fired = sum(not r.contact_fired for r in data.rows)
     if fired_only:
         data = data.where(lambda r: r.contact_fired)
-    pred, true = predict(model, data), np.asarray(data.shore00)
+    pred, true = predict(model, data, mirror=config.augmentation.mirror_reading), np.asarray(data.shore00)
     figures = scores(pred, true) | {"dataset": data.dataset["name"], "not_fired": not_fired} | (
         {"fired_only": True} if fired_only else {})
     return StageResult(figures, pred, true)
@@ -67,10 +67,11 @@ def loo(pretrained: Path | str, finetune_root: Path | str, epochs: int | None = 
 def fruit(folder: Path | str, fruit_root: Path | str, fired_only: bool = False) -> dict:
     """Fruit rank tests on the predictions of the model in `folder` (all presses, or rule-fired only)."""
     model, _ = load_checkpoint(folder)
-    data = encoded(fruit_root, _config_of(folder))
+    config = _config_of(folder)
+    data = encoded(fruit_root, config)
     if fired_only:
         data = data.where(lambda r: r.contact_fired)
-    pred = predict(model, data)
+    pred = predict(model, data, mirror=config.augmentation.mirror_reading)
     groups: dict[tuple[str, str], list[float]] = {}
     for row, value in zip(data.rows, pred, strict=True):
         groups.setdefault((row.kind, row.ripeness or ""), []).append(float(value))

@@ -1,5 +1,7 @@
 """Hardness from one press (reference + C1..C8), for the inference service: a Shore 00 value and an
-uncertainty (std over MC-dropout samples, drawn in one batched pass over the temporal part)."""
+uncertainty (std over MC-dropout samples, drawn in one batched pass over the temporal part). A model
+trained on left-right flipped presses reads each press as the mean over it and its mirror
+(`sequences.mirror_mean`), as its evaluation does."""
 
 from __future__ import annotations
 
@@ -10,7 +12,15 @@ import torch
 
 from services.tactile.hardness.checkpoint import load_checkpoint
 from services.tactile.hardness.models import OUTPUT_SCALE, HardnessNet
-from services.tactile.hardness.sequences import PRESS_FRAMES, encode_sequence, normalize, to_unit_tensor
+from services.tactile.hardness.sequences import (
+    PRESS_FRAMES,
+    encode_sequence,
+    mirror_mean,
+    normalize,
+    to_unit_tensor,
+    with_mirror,
+)
+from services.tactile.hardness.training import TrainConfig
 
 MODELS_DIR = Path(__file__).resolve().parents[1] / "models"
 DEFAULT_MODEL = "mobilenetv3s_lstm3-64-f2"  # the shipped CPU default (services/tactile/models/<id>/)
@@ -26,7 +36,7 @@ class HardnessPredictor:
 
     press_frames: int = PRESS_FRAMES
 
-    def __init__(self, model: HardnessNet, card: dict, threads: int | None = 1) -> None:
+    def __init__(self, model: HardnessNet, card: dict, threads: int | None = 1, mirror: bool | None = None) -> None:
         # one thread: the model is tiny, and on a shared 2-core machine two OpenMP threads wait on each
         # other (measured: a 64 px forward took 35 ms with one thread and 1.1 s with two under load)
         if threads is not None:
@@ -36,15 +46,18 @@ class HardnessPredictor:
         self.model_id: str = card["model_id"]
         self.input_size: int = int(card["config"]["input_size"])
         self.picks: tuple[int, ...] = tuple(card["picks"])
+        # None: as the model's training augmentation says (the evaluation's rule)
+        self.mirror: bool = (TrainConfig.from_dict(card["config"]).augmentation.mirror_reading
+                             if mirror is None else mirror)
 
     @classmethod
-    def load(cls, folder: Path | str, threads: int | None = 1) -> HardnessPredictor:
+    def load(cls, folder: Path | str, threads: int | None = 1, mirror: bool | None = None) -> HardnessPredictor:
         model, card = load_checkpoint(folder)
-        return cls(model, card, threads)
+        return cls(model, card, threads, mirror)
 
     @classmethod
-    def default(cls) -> HardnessPredictor:
-        return cls.load(MODELS_DIR / DEFAULT_MODEL)
+    def default(cls, mirror: bool | None = None) -> HardnessPredictor:
+        return cls.load(MODELS_DIR / DEFAULT_MODEL, mirror=mirror)
 
     def predict(self, reference: np.ndarray, frames: np.ndarray, samples: int = 16) -> tuple[float, float]:
         """reference H×W×3 uint8, frames 8×H×W×3 uint8 (H = W ≥ input size) → (Shore 00, uncertainty)."""
@@ -59,16 +72,18 @@ class HardnessPredictor:
         encoded = np.stack([encode_sequence(r, f, self.picks, self.input_size)
                             for r, f in zip(references, frames, strict=True)])
         x = normalize(to_unit_tensor(encoded))
+        read = mirror_mean if self.mirror else (lambda y: y)
         with torch.inference_mode():
             self.model.eval()
-            feats = self.model.features(x)
-            value = self.model.temporal(feats) * OUTPUT_SCALE
+            feats = self.model.features(with_mirror(x) if self.mirror else x)
+            value = read(self.model.temporal(feats)) * OUTPUT_SCALE
             spread = torch.zeros_like(value)
             if samples > 1:
-                spread = self._mc_std(feats, samples)
+                spread = read(self._mc_draws(feats, samples)).std(dim=0)
         return value.numpy().astype(np.float64), spread.numpy().astype(np.float64)
 
-    def _mc_std(self, feats: torch.Tensor, samples: int) -> torch.Tensor:
+    def _mc_draws(self, feats: torch.Tensor, samples: int) -> torch.Tensor:
+        """samples × B' Shore 00 with dropout on, for the B' feature rows."""
         # the backbone has no dropout: its features are computed once and repeated for the draws
         b = feats.shape[0]
         with torch.random.fork_rng(devices=[]):
@@ -78,7 +93,7 @@ class HardnessPredictor:
                 draws = self.model.temporal(feats.repeat(samples, 1, 1)) * OUTPUT_SCALE
             finally:
                 self.model.temporal.eval()
-        return draws.view(samples, b).std(dim=0)
+        return draws.view(samples, b)
 
     def _check(self, references: np.ndarray, frames: np.ndarray) -> None:
         if references.dtype != np.uint8 or frames.dtype != np.uint8:

@@ -155,6 +155,6 @@ def leave_one_out(config: TrainConfig, data_root: Path | str, init: Path | str,
     for group in sorted({r.group for r in data.rows}):
         run = finetune(replace(config), data_root, init, None, exclude_groups=(group,), log=log)
         held = data.where(lambda r, g=group: r.group == g)
-        out[group] = (predict(run.model, held), np.asarray(held.shore00))
+        out[group] = (predict(run.model, held, mirror=config.augmentation.mirror_reading), np.asarray(held.shore00))
         log(f"held out {group}: {scores(*out[group])}")
     return out

@@ -127,4 +127,7 @@ press (fruit at places and seeds no training press used). Fruit: one-sided Mannâ
 rank-sum) that the less ripe stage predicts harder, U of the harder stage, p Holm-adjusted within banana
 and avocado. Scale "CPU default" is the shipped model; "reduced scale, CPU" marks paper architectures run
 smaller than the paper (input size, epochs, data): their settings are under *Training data*, and a
-pretrained-only checkpoint (no fine-tuning run) has no fruit test and LOO only where it was run."""
+pretrained-only checkpoint (no fine-tuning run) has no fruit test and LOO only where it was run.
+A model trained on left-right flipped presses is read as the mean over each press and its mirror, as the
+tactile service reads it (`services/tactile/hardness/README.md`); the reduced-scale rows were evaluated
+before that rule (2026-12-15), one reading per press."""

@@ -16,7 +16,7 @@ from services.tactile.hardness.augment import Augmentation
 from services.tactile.hardness.cache import EncodedSet
 from services.tactile.hardness.loss import anti_collapse_loss
 from services.tactile.hardness.models import OUTPUT_SCALE, HardnessNet
-from services.tactile.hardness.sequences import normalize, to_unit_tensor
+from services.tactile.hardness.sequences import mirror_mean, normalize, to_unit_tensor, with_mirror
 
 Stage = Literal["pretrain", "finetune"]
 
@@ -67,14 +67,17 @@ def batch_tensor(x: np.ndarray, indices: np.ndarray) -> torch.Tensor:
     return to_unit_tensor(np.ascontiguousarray(x[np.sort(indices)]))
 
 
-def predict(model: HardnessNet, data: EncodedSet, batch_size: int = 64, bf16: bool = False) -> np.ndarray:
-    """Shore 00 predictions (eval mode, no augmentation) in the order of `data`."""
+def predict(model: HardnessNet, data: EncodedSet, batch_size: int = 64, bf16: bool = False,
+            mirror: bool = False) -> np.ndarray:
+    """Shore 00 predictions (eval mode, no augmentation) in the order of `data`; with `mirror`, each the mean
+    over the press and its left-right mirror (how the product reads a model trained on flips)."""
     model.eval()
     out = []
     with torch.inference_mode(), torch.autocast("cpu", torch.bfloat16, enabled=bf16):
         for start in range(0, len(data), batch_size):
-            x = to_unit_tensor(np.ascontiguousarray(data.x[start:start + batch_size]))
-            out.append(model(normalize(x)).float() * OUTPUT_SCALE)
+            x = normalize(to_unit_tensor(np.ascontiguousarray(data.x[start:start + batch_size])))
+            y = mirror_mean(model(with_mirror(x)).float()) if mirror else model(x).float()
+            out.append(y * OUTPUT_SCALE)
     return torch.cat(out).numpy() if out else np.empty(0, np.float32)
 
 

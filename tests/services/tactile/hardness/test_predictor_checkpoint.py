@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import cv2
 import numpy as np
 import pytest
 import torch
@@ -62,6 +63,30 @@ def test_predictor_rejects_malformed_presses(tiny_model: Path, reference: np.nda
     with pytest.raises(PressShapeError, match=message):
         predictor.predict(reference, frames)
     assert issubclass(PressShapeError, ValueError)
+
+
+def test_a_model_trained_on_flips_reads_a_press_and_its_mirror_alike(tiny_datasets: dict[str, Path]) -> None:
+    mirrored, plain = HardnessPredictor.default(), HardnessPredictor.default(mirror=False)
+    assert mirrored.mirror and not plain.mirror  # the shipped recipe flips (Augmentation.hflip)
+    reference, frames, _ = DatasetIndex(tiny_datasets["hardness-finetune"]).load(0)
+    size = mirrored.input_size  # pre-sized, so the predictor does not resize and mirroring is exact
+    reference = cv2.resize(reference, (size, size), interpolation=cv2.INTER_AREA)
+    frames = np.stack([cv2.resize(f, (size, size), interpolation=cv2.INTER_AREA) for f in frames])
+    value, spread = mirrored.predict(reference, frames, samples=8)
+    one, _ = plain.predict(reference, frames, samples=1)
+    other, _ = plain.predict(reference[:, ::-1], frames[:, :, ::-1], samples=1)
+    assert abs(one - other) > 0.1  # the trained model is not mirror-symmetric...
+    assert value == pytest.approx((one + other) / 2, abs=1e-3)  # ...its reading is the pair's mean
+    again, _ = mirrored.predict(reference[:, ::-1], frames[:, :, ::-1], samples=8)
+    assert again == pytest.approx(value, abs=1e-3) and spread > 0  # (the MC draws' masks differ)
+
+
+def test_mirror_reading_follows_the_training_flips(tiny_model: Path, tmp_path: Path) -> None:
+    model, card = load_checkpoint(tiny_model)
+    card["config"]["augmentation"]["hflip"] = False
+    no_flips = save_checkpoint(tmp_path / "no-flips", model, card)
+    assert not HardnessPredictor.load(no_flips).mirror
+    assert HardnessPredictor.load(no_flips, mirror=True).mirror  # TACTEX_TACTILE_MIRROR_AVERAGE overrides
 
 
 def test_shipped_default_predicts_a_dataset_press(tiny_datasets: dict[str, Path]) -> None:

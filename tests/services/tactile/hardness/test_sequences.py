@@ -10,9 +10,11 @@ from services.tactile.hardness.sequences import (
     IMAGENET_MEAN,
     IMAGENET_STD,
     encode_sequence,
+    mirror_mean,
     normalize,
     picks_for,
     to_unit_tensor,
+    with_mirror,
 )
 
 
@@ -66,3 +68,17 @@ def test_tensor_layout_and_imagenet_normalisation() -> None:
     y = normalize(x)
     for c in range(3):
         assert torch.allclose(y[1, 0, c], torch.full((4, 4), (128 / 255 - IMAGENET_MEAN[c]) / IMAGENET_STD[c]))
+
+
+def test_mirror_mean_averages_each_press_with_its_own_mirror() -> None:
+    x = torch.randn(3, 2, 3, 4, 5)
+    paired = with_mirror(x)
+    assert paired.shape == (6, 2, 3, 4, 5) and torch.equal(paired[4], x[1].flip(-1))
+
+    def f(t: torch.Tensor) -> torch.Tensor:  # not mirror-symmetric: weights the image's left columns more
+        return (t * torch.arange(5.0, 0.0, -1.0)).sum(dim=(1, 2, 3, 4))
+
+    expected = (f(x) + f(x.flip(-1))) / 2
+    assert torch.allclose(mirror_mean(f(paired)), expected)
+    draws = torch.stack([f(paired), 2 * f(paired)])  # samples × 2B (MC draws) → samples × B
+    assert torch.allclose(mirror_mean(draws), torch.stack([expected, 2 * expected]))
