@@ -35,6 +35,7 @@ from services.core import Node, ServiceError
 from services.core import reports as results
 from services.core.stack import local_stack
 from services.mulsa.policy.checkpoints import load_card
+from services.mulsa.settings import MulsaSettings
 
 log = logging.getLogger(__name__)
 PACKING_BASES = ("hard_slanted", "soft_slanted", "back_flat", "left_flat")
@@ -162,6 +163,8 @@ async def evaluate_model(model_dir: Path, task: str, variants: tuple[str, ...], 
     env = {**ARM_ENV, "TACTEX_TASK_RIG_TASK": task, "TACTEX_MULSA_MODEL_DIR": str(model_dir.resolve()),
            "TACTEX_SENSORS_MIC": ("gripper", "base")[card["config"].get("mic", 1)],
            "TACTEX_SENSORS_CAMERA_BACKEND": "sim", "TACTEX_SENSORS_AUDIO_BACKEND": "sim"}
+    if "wrist" in card["config"].get("modalities", ()):  # the policy reads the wrist view beside the table's
+        env["TACTEX_SENSORS_EXTRA_CAMERAS"] = MulsaSettings().wrist_camera
     out: list[EpisodeResult] = []
     async with local_stack(workdir / name, robot=f"eval-{task}", services=STACK_SERVICES, env=env) as stack:
         harness = Harness(stack.node)

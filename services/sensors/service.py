@@ -80,6 +80,7 @@ class Sensors:
     def __init__(self, node: Node, settings: SensorsSettings) -> None:
         self.node, self.settings = node, settings
         self.devices: dict[Kind, Device] = {}
+        self.extra_cameras: list[Device] = []  # streamed only (settings.extra_cameras)
         self.store = ExtrinsicsStore(settings.calibration_dir)
         self.extrinsics: Transform | None = None
         # depth only (colour is needed from the newest frame alone): 60 VGA frames are 74 MB, not 126
@@ -94,17 +95,13 @@ class Sensors:
         try:
             for kind in KINDS:
                 backend = getattr(self.settings, f"{kind}_backend")
-                if backend == "none":
-                    continue
-                name = getattr(self.settings, DEVICE_SETTING[kind])
-                driver = make_driver(kind, backend, name, self.node)
-                try:
-                    driver.connect()
-                except BaseException:
-                    driver.close()  # whatever it opened before failing
-                    raise
-                topic, param = CANONICAL[kind]
-                self.devices[kind] = Device(kind, name, driver, self.node.publisher(topic, **{param: name}))
+                if backend != "none":
+                    self.devices[kind] = self._connect(kind, backend, getattr(self.settings, DEVICE_SETTING[kind]))
+            if self.settings.camera_backend != "none":
+                for name in self.settings.extra_cameras:
+                    if name == self.settings.camera or name in (d.name for d in self.extra_cameras):
+                        raise BadRequest(f"camera {name!r} is listed twice (camera, extra_cameras)")
+                    self.extra_cameras.append(self._connect("camera", self.settings.camera_backend, name))
         except BaseException:
             self.close()
             raise
@@ -119,19 +116,32 @@ class Sensors:
         log.info("sensors up", extra={"devices": {k: (d.driver.backend, d.name) for k, d in self.devices.items()},
                                       "calibrated": self.extrinsics is not None})
 
+    def _connect(self, kind: Kind, backend: str, name: str) -> Device:
+        driver = make_driver(kind, backend, name, self.node)
+        try:
+            driver.connect()
+        except BaseException:
+            driver.close()  # whatever it opened before failing
+            raise
+        topic, param = CANONICAL[kind]
+        return Device(kind, name, driver, self.node.publisher(topic, **{param: name}))
+
     async def run(self) -> None:
         """Pump every device until cancelled; a device that fails ends the service (the supervisor restarts it)."""
         async with asyncio.TaskGroup() as group:
             for device in self.devices.values():
                 group.create_task(self._pump(device), name=f"sensors.{device.kind}")
+            for device in self.extra_cameras:
+                group.create_task(self._pump(device, ingest=False), name=f"sensors.camera.{device.name}")
 
     def close(self) -> None:
-        for device in self.devices.values():
+        for device in [*self.devices.values(), *self.extra_cameras]:
             device.driver.close()
 
-    async def _pump(self, device: Device) -> None:
+    async def _pump(self, device: Device, ingest: bool = True) -> None:
         async for message in device.driver.frames():
-            self._ingest(message)
+            if ingest:  # the primary devices feed the depth history and the audio ring
+                self._ingest(message)
             device.publisher.put(message)
             device.frames += 1
             device.last_seen = time.monotonic()
@@ -205,7 +215,8 @@ class Sensors:
 
     # --- health --------------------------------------------------------------------------------------
     def health(self) -> tuple[HealthState, dict[str, Any]]:
-        details: dict[str, Any] = {f"{d.kind}/{d.name}": d.health() for d in self.devices.values()}
+        streams = [*self.devices.values(), *self.extra_cameras]
+        details: dict[str, Any] = {f"{d.kind}/{d.name}": d.health() for d in streams}
         if "camera" in self.devices:
             details["calibrated"] = self.extrinsics is not None
             details[f"camera/{self.devices['camera'].name}"]["depth_frames_kept"] = len(self.depth)
@@ -213,7 +224,7 @@ class Sensors:
             details[f"audio/{self.devices['audio'].name}"]["buffered_s"] = round(
                 self.ring.available / self.ring.sample_rate, 3)
         now = time.monotonic()
-        silent = [f"{d.kind}/{d.name}" for d in self.devices.values()
+        silent = [f"{d.kind}/{d.name}" for d in streams
                   if d.last_seen is None or now - d.last_seen > self.settings.stale_after_s]
         if silent:
             details["reason"] = f"no recent data from {', '.join(silent)}"

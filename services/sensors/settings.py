@@ -9,6 +9,7 @@ from pydantic import Field
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from schemas.base import KEY_CHUNK
+from services.core.settings import EnvList
 
 
 class SensorsSettings(BaseSettings):
@@ -22,6 +23,9 @@ class SensorsSettings(BaseSettings):
     wrench_backend: str = "sim"
 
     camera: str = Field("table", pattern=KEY_CHUNK)
+    # more cameras on the same backend, streamed only (no depth history, extrinsics or queries): e.g. the
+    # wrist view a MULSA policy reads beside the table camera
+    extra_cameras: EnvList = Field(default_factory=list, description="comma-separated camera names")
     tactile: str = Field("gelsight", pattern=KEY_CHUNK)
     mic: str = Field("gripper", pattern=KEY_CHUNK)
     scale: str = Field("table", pattern=KEY_CHUNK)

@@ -14,13 +14,16 @@ import torch
 
 from schemas.arm import EStop
 from schemas.mulsa import PolicyStart, PolicyStatus, PolicyStep, PolicyStop, TaskReset, TaskState
+from schemas.sensors import DepthFilterRequest
 from schemas.topics import (
     ARM_ESTOP,
     ARM_STATE,
+    CAMERA_RGBD,
+    DEPTH_FILTERED,
     MULSA_START,
     MULSA_STOP,
 )
-from services.core import BadRequest, Conflict, Node
+from services.core import BadRequest, Conflict, Node, ServiceUnavailable
 from services.mulsa.evaluation import ARM_ENV, Harness
 from services.mulsa.policy.checkpoints import save_checkpoint
 from services.mulsa.policy.model import MulsaPolicy
@@ -30,9 +33,9 @@ from tests.conftest import Bus, wait_alive
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(400)]
 
 
-def tiny_policy(folder: Path) -> Path:
+def tiny_policy(folder: Path, name: str = "mulsa") -> Path:
     torch.manual_seed(0)
-    model = MulsaPolicy(make_config("mulsa", "packing", "cpu", resize=(24, 32), crop=(20, 28), hidden=64))
+    model = MulsaPolicy(make_config(name, "packing", "cpu", resize=(24, 32), crop=(20, 28), hidden=64))
     save_checkpoint(folder, model, seed=0, command="tests: untrained", metrics={})
     return folder
 
@@ -97,3 +100,31 @@ async def test_closed_loop_start_steps_stop_and_estop(bus: Bus, node: Node, tmp_
     node.publisher(ARM_ESTOP, arm="main").put(EStop(reason="test e-stop"))
     halted = await status_where(statuses, lambda s: s.episode == "estop" and s.state != "running")
     assert (halted.state, halted.reason, halted.message) == ("stopped", "estop", "test e-stop")
+
+
+async def test_a_wrist_view_policy_gets_the_wrist_camera_through_the_sensors_service(bus: Bus, node: Node,
+                                                                                   tmp_path: Path) -> None:
+    """The table + wrist ablation (§7) reads a second camera: the sensors service streams it as an extra
+    camera (`TACTEX_SENSORS_EXTRA_CAMERAS`), as `tactex eval mulsa` starts it for such a model."""
+    model_dir = tiny_policy(tmp_path / "policy", "v_wrist")
+    bus.spawn("-m", "sim_rig.tasks", env={"TACTEX_TASK_RIG_TASK": "packing"})
+    await wait_alive(node, "task_rig", timeout=60)
+    wrist_frames = node.subscribe(CAMERA_RGBD, camera="wrist")
+    bus.spawn("-m", "services.sensors", env={"TACTEX_SENSORS_MIC": "base", "TACTEX_SENSORS_EXTRA_CAMERAS": "wrist"})
+    bus.spawn("-m", "services.arm", env=ARM_ENV)
+    bus.spawn("-m", "services.mulsa", env={"TACTEX_MULSA_MODEL_DIR": str(model_dir)})
+    await wait_alive(node, "arm", timeout=60)
+    await wait_alive(node, "mulsa", timeout=90)
+    harness = Harness(node)
+    await harness.settle()
+    await harness.reset(TaskReset(variant="left_flat", seed=1))
+    frame = await asyncio.wait_for(wrist_frames.recv(), 30)
+    assert frame.camera == "wrist" and frame.rgb.ndim == 3 and frame.depth.shape == frame.rgb.shape[:2]
+
+    await node.call(MULSA_START, PolicyStart(episode="wrist", task="packing", max_steps=3))
+    ended = await status_where(harness.statuses, lambda s: s.episode == "wrist" and s.state != "running")
+    assert (ended.state, ended.reason, ended.steps) == ("stopped", "timeout", 3)
+    decisions = [await asyncio.wait_for(harness.steps.recv(), 5) for _ in range(3)]
+    assert all(set(d.attention) == {"table", "wrist"} for d in decisions)
+    with pytest.raises(ServiceUnavailable, match="no service answers"):  # streamed only: no depth queries
+        await node.call(DEPTH_FILTERED, DepthFilterRequest(camera="wrist"), camera="wrist", timeout=0.5)
