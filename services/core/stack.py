@@ -2,12 +2,14 @@
 
 It runs exactly what a user runs (router, rig, every service, gateway), with its own router port,
 robot id, job store, logs and camera calibration under `workdir`, and hands back a client node on
-that bus. Leaving the context stops it the way Ctrl-C does.
+that bus. Leaving the context stops it the way Ctrl-C does; on Linux the launcher also gets SIGTERM
+when the process that started it dies without leaving the context (killed), so no platform outlives it.
 """
 
 from __future__ import annotations
 
 import asyncio
+import ctypes
 import os
 import signal
 import socket
@@ -24,12 +26,19 @@ from services.core.settings import CoreSettings
 from services.core.supervisor import OPT_IN_SERVICES, SERVICE_MODULES
 
 TACTEX = Path(sys.executable).with_name("tactex")
+PR_SET_PDEATHSIG = 1  # linux/prctl.h
 
 
 def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
+
+
+def _terminate_with_parent() -> None:
+    """Runs in the launcher's process before exec: SIGTERM it when its parent dies, however that happens
+    (a `kill`ed eval or benchmark would otherwise leave a whole platform running, as it did)."""
+    ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
 
 
 @dataclass
@@ -62,7 +71,7 @@ async def local_stack(workdir: Path, *, robot: str = "stack", services: list[str
     full_env = stack_env(workdir, robot, wanted, rig_mode, env or {})
     with (workdir / "up.out").open("w") as out:  # a file, not a pipe: an undrained pipe blocks the launcher
         up = subprocess.Popen([str(TACTEX), "up"], env=full_env, stdout=out, stderr=subprocess.STDOUT,
-                              cwd=Path.cwd())
+                              cwd=Path.cwd(), preexec_fn=_terminate_with_parent if sys.platform == "linux" else None)
     node: Node | None = None
     try:
         settings = CoreSettings(robot_id=robot, zenoh_connect=[full_env["TACTEX_UP_ROUTER"]], connect_timeout_s=30)
