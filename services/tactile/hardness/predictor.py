@@ -72,14 +72,13 @@ class HardnessPredictor:
         encoded = np.stack([encode_sequence(r, f, self.picks, self.input_size)
                             for r, f in zip(references, frames, strict=True)])
         x = normalize(to_unit_tensor(encoded))
-        read = mirror_mean if self.mirror else (lambda y: y)
         with torch.inference_mode():
             self.model.eval()
-            feats = self.model.features(with_mirror(x) if self.mirror else x)
-            value = read(self.model.temporal(feats)) * OUTPUT_SCALE
+            feats = self.model.features(with_mirror(x, self.mirror))
+            value = mirror_mean(self.model.temporal(feats), self.mirror) * OUTPUT_SCALE
             spread = torch.zeros_like(value)
             if samples > 1:
-                spread = read(self._mc_draws(feats, samples)).std(dim=0)
+                spread = mirror_mean(self._mc_draws(feats, samples), self.mirror).std(dim=0)
         return value.numpy().astype(np.float64), spread.numpy().astype(np.float64)
 
     def _mc_draws(self, feats: torch.Tensor, samples: int) -> torch.Tensor:

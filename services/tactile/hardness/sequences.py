@@ -44,18 +44,18 @@ def to_unit_tensor(batch: np.ndarray | torch.Tensor) -> torch.Tensor:
     return x.permute(0, 1, 4, 2, 3).float().div_(255.0)
 
 
-def with_mirror(x: torch.Tensor) -> torch.Tensor:
-    """B×T×3×H×W → 2B×…: the presses, then their left-right mirrors (see `mirror_mean`)."""
-    return torch.cat([x, x.flip(-1)])
+def with_mirror(x: torch.Tensor, on: bool = True) -> torch.Tensor:
+    """B×T×3×H×W → 2B×…: the presses, then their left-right mirrors (see `mirror_mean`); `x` when not `on`."""
+    return torch.cat([x, x.flip(-1)]) if on else x
 
 
-def mirror_mean(y: torch.Tensor) -> torch.Tensor:
-    """(…, 2B) outputs of `with_mirror` inputs → (…, B): each press's mean with its mirror.
+def mirror_mean(y: torch.Tensor, on: bool = True) -> torch.Tensor:
+    """(…, 2B) outputs of `with_mirror` inputs → (…, B): each press's mean with its mirror; `y` when not `on`.
 
     A model trained on left-right flipped presses (Augmentation.hflip) should read a press and its mirror
     alike, yet the shipped one differs by 3–5 Shore 00 (sd) between the two; their mean is steadier (e.g.
     fruit-ripeness RMSE 5.39 → 4.87, `services/tactile/hardness/README.md`)."""
-    return y.unflatten(-1, (2, y.shape[-1] // 2)).mean(-2)
+    return y.unflatten(-1, (2, y.shape[-1] // 2)).mean(-2) if on else y
 
 
 def normalize(x: torch.Tensor) -> torch.Tensor:

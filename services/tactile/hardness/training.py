@@ -76,8 +76,7 @@ def predict(model: HardnessNet, data: EncodedSet, batch_size: int = 64, bf16: bo
     with torch.inference_mode(), torch.autocast("cpu", torch.bfloat16, enabled=bf16):
         for start in range(0, len(data), batch_size):
             x = normalize(to_unit_tensor(np.ascontiguousarray(data.x[start:start + batch_size])))
-            y = mirror_mean(model(with_mirror(x)).float()) if mirror else model(x).float()
-            out.append(y * OUTPUT_SCALE)
+            out.append(mirror_mean(model(with_mirror(x, mirror)).float(), mirror) * OUTPUT_SCALE)
     return torch.cat(out).numpy() if out else np.empty(0, np.float32)
 
 
