@@ -11,6 +11,7 @@ import numpy as np
 
 from services.arm.backends.sim import SimConfig, profile_s
 from services.arm.settings import ArmSettings
+from services.segmentation.centroid import TOP_BAND_M
 from services.tactile.metrics import detect_markers, is_contact, marker_displacement, ssim_volume
 from sim_rig.control.cartesian import tool_down
 from sim_rig.devices import pad_wrench
@@ -66,6 +67,33 @@ def top_of(world: World, name: str) -> np.ndarray:
     return np.array([x, y, max(heights)])
 
 
+def highest_band_of(world: World, name: str, band_m: float = TOP_BAND_M, step_m: float = 0.0015) -> np.ndarray:
+    """Where the product aims a press, noise-free: the median (x, y) of the object's surface within `band_m` of
+    its highest point, at that height (`services.segmentation.centroid.top` does this on camera depth).
+
+    Not `top_of`: on a banana, an avocado, a mango or a carrot the highest band lies 4-28 mm from the top above
+    the centre of mass (benchmarks.press_aim), and the product presses there (ray grid, `step_m` apart)."""
+    body = world.model.body(name).id
+    x0, y0, _ = world.data.xipos[body]
+    reach = next(o for o in world.scene.objects if o.name == name).footprint_radius_m() + 0.01
+    geomid = np.zeros(1, np.int32)
+    groups = np.zeros(6, np.uint8)
+    groups[OBJECT_GROUP] = 1
+    hits = []
+    for dx in np.arange(-reach, reach + 1e-9, step_m):
+        for dy in np.arange(-reach, reach + 1e-9, step_m):
+            dist = mujoco.mj_ray(world.model, world.data, np.array([x0 + dx, y0 + dy, 0.5]),
+                                 np.array([0.0, 0.0, -1.0]), groups, 1, -1, geomid)
+            if dist >= 0 and world.model.geom_bodyid[geomid[0]] == body:
+                hits.append((x0 + dx, y0 + dy, 0.5 - dist))
+    if not hits:
+        raise ValueError(f"{name}: no surface of it under the ray grid")
+    points = np.array(hits)
+    height = float(points[:, 2].max())
+    near = points[points[:, 2] >= height - band_m]
+    return np.array([float(np.median(near[:, 0])), float(np.median(near[:, 1])), height])
+
+
 def _go(world: World, position: np.ndarray, speed: float | None = None, max_force_n: float | None = None) -> bool:
     """Move the pad to `position` and wait until the arm service would call the move over; with
     `max_force_n`, a guarded move that halts where the pad's force passes it. True when it halted so."""
@@ -95,14 +123,17 @@ def _in_contact(reference: np.ndarray, reference_markers: np.ndarray, image: np.
     return is_contact(ssim_volume(reference, image), displacement)
 
 
-def press(world: World, name: str, frames: int = 8, max_search_mm: float = 12.0) -> Press:
+def press(world: World, name: str, frames: int = 8, max_search_mm: float = 12.0,
+          at: np.ndarray | None = None) -> Press:
     """TactEx's collection as the arm service runs it: a reference above the object, 1 mm steps down until
     TactEx's contact rule fires (SSIM ≤ 0.96 and marker displacement ≥ 2 px) or the pad's force passes
-    `CONTACT_FORCE_N` (the step halts there), then `frames` frames 0.25 mm apart from there."""
+    `CONTACT_FORCE_N` (the step halts there), then `frames` frames 0.25 mm apart from there.
+
+    `at` is the press point (world x, y, z of the surface); default `top_of`, the top above the centre of mass."""
     if world.arm is None or world.tactile is None:
         raise ValueError("pressing needs a scene with the GelSight arm")
     start = world.time
-    top = top_of(world, name)
+    top = top_of(world, name) if at is None else np.asarray(at, dtype=float)
     _go(world, top + [0, 0, HOVER_M])
     reference = world.tactile.frame().image
     reference_markers = detect_markers(reference)

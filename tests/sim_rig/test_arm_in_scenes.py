@@ -7,7 +7,7 @@ import pytest
 
 from services.tactile.metrics import detect_markers, marker_displacement, ssim_volume
 from sim_rig.control.cartesian import tool_down
-from sim_rig.press import press, top_of
+from sim_rig.press import highest_band_of, press, top_of
 from sim_rig.scene import Scene, SceneObject, generate
 from sim_rig.world import World
 
@@ -97,3 +97,29 @@ def test_a_lying_strawberry_stays_under_the_pad(yaw_deg: float) -> None:
     ssim = [ssim_volume(got.reference, frame) for frame in got.frames]
     assert moved_mm < 5, moved_mm
     assert ssim[-1] < ssim[0]  # deeper is more contact, not less
+
+
+
+
+def test_a_press_goes_where_it_is_aimed() -> None:
+    """hardness-arm presses aim off the top by a camera's error (generator 1.6): the pad presses, and rises
+    back, at the point it was given in the table plane."""
+    world = World(Scene(seed=4, objects=[SceneObject(kind="sphere", shore00=60, x=-0.10, y=-0.45)]))
+    world.settle(0.3)
+    at = top_of(world, "sphere_0") + [0.003, -0.002, 0.0]
+    got = press(world, "sphere_0", at=at)
+    assert world.arm is not None and got.contact is not None
+    pad = world.arm.controller.site_pose(measured=True).translation()
+    assert np.allclose(pad[:2], at[:2], atol=5e-4), (pad[:2] - at[:2]) * 1000
+
+
+@pytest.mark.parametrize(("kind", "ripeness", "off_mm"), [("lime", "ripe", (0, 1.5)), ("mango", "ripe", (5, 15))])
+def test_the_highest_band_is_where_the_product_aims(kind: str, ripeness: str, off_mm: tuple[float, float]) -> None:
+    """A round fruit's highest band is its top above the centre of mass; a lying mango's is several mm off it,
+    where segmentation.centroid.top sends the arm."""
+    world = World(Scene(seed=5, objects=[SceneObject(kind=kind, ripeness=ripeness, x=-0.10, y=-0.45, yaw_deg=40)]))
+    world.settle(0.5)
+    band, top = highest_band_of(world, f"{kind}_0"), top_of(world, f"{kind}_0")
+    apart_mm = float(np.hypot(*(band[:2] - top[:2]))) * 1000
+    assert off_mm[0] <= apart_mm <= off_mm[1], apart_mm
+    assert band[2] >= top[2] - 1e-4  # nothing of the fruit is higher than its highest band

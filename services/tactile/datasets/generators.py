@@ -23,7 +23,7 @@ from sim_rig.tactile.shapes import Box, Cylinder, Ellipsoid, Shape, Sphere
 if TYPE_CHECKING:
     from sim_rig.scene import SceneObject
 
-GENERATOR_VERSION = "1.5.0"  # 1.1: arm presses aim above the centre of mass (sim_rig.press.top_of);
+GENERATOR_VERSION = "1.6.0"  # 1.1: arm presses aim above the centre of mass (sim_rig.press.top_of);
 # 1.2: the gel pad contact yields (~1 N/mm pairs, sim_rig.world.pad_timeconst), so arm presses deepen as commanded;
 # 1.3: hardness-arm; top_of casts five rays (one through a revolved mesh's pole vertex could miss it);
 # 1.4: pears stand on a flattened base and strawberries lie on their side (both tipped over under a press)
@@ -31,6 +31,8 @@ GENERATOR_VERSION = "1.5.0"  # 1.1: arm presses aim above the centre of mass (si
 #      is over once the joints rest, not after the controller's 1.5 s settle timeout (pressed that long,
 #      lying strawberries rolled 10-25 mm out from under the pad); standing round kinds rest on a flat base
 #      (sim_rig.objects.catalogue.STANDING_BASE), not on their pole vertex
+# 1.6: hardness-arm(-fruit) presses aim where the product does, at the highest band (sim_rig.press.highest_band_of;
+#      4-28 mm off top_of on banana, avocado, mango, carrot), off it by the camera's error (ARM_AIM_SD_MM per axis)
 Split = Literal["train", "val", "test"]
 
 
@@ -45,7 +47,7 @@ class PressSpec:
     shape: str  # analytic shape type (sphere, cylinder, box, ellipsoid) or "mujoco" for arm presses
     params: dict[str, Any]
     shore00: float
-    x_mm: float  # press point relative to the object's centre (pad frame, x right, y down)
+    x_mm: float  # press point off the object's centre (analytic: pad frame, x right, y down; arm: table x, y)
     y_mm: float
     yaw_deg: float
     split: Split
@@ -247,6 +249,11 @@ ARM_KINDS: tuple[str, ...] = ("cube", "sphere", "cylinder", "apple", "pear", "pe
                               "pepper", "carrot", "corn", "zucchini", "kiwi", "strawberry", "garlic")
 ARM_FRUIT_KINDS: tuple[str, ...] = tuple(dict.fromkeys(kind for kind, _ in FRUIT_GROUPS))
 ARM_PRESSES = 25
+# The product presses at segmentation.centroid.top, 2.4 mm from the noise-free highest band on average (bias
+# (0.8, 2.1) mm, sd 1.1 / 0.9 per base axis; python -m benchmarks.press_aim): an isotropic 2 mm covers it and
+# a lab's other camera.
+ARM_AIM_SD_MM = 2.0
+ARM_AIM_MAX_MM = 5.0
 
 
 def _arm_objects(kinds: tuple[str, ...]) -> Callable[[int, np.random.Generator], dict[str, Any]]:
@@ -264,13 +271,17 @@ def _arm_objects(kinds: tuple[str, ...]) -> Callable[[int, np.random.Generator],
             x, y = rng.uniform(*workspace.x), rng.uniform(*workspace.y)
             if workspace.contains(x, y):
                 break
-        return _arm_plan_fields(obj, rng, x, y, _split(rng), name)
+        fields = _arm_plan_fields(obj, rng, x, y, _split(rng), name)
+        # drawn last, so every other field is 1.5.0's
+        aim = np.clip(rng.normal(0.0, ARM_AIM_SD_MM, 2), -ARM_AIM_MAX_MM, ARM_AIM_MAX_MM)
+        return {**fields, "params": {**fields["params"], "aim": "highest_band"}, "x_mm": _r(aim[0], 2),
+                "y_mm": _r(aim[1], 2)}
     return plan_one
 
 
 def _arm_render(spec: PressSpec) -> Rendered:
     from services.tactile.metrics import ssim_volume
-    from sim_rig.press import press
+    from sim_rig.press import highest_band_of, press
     from sim_rig.scene import Scene
     from sim_rig.world import World
 
@@ -279,7 +290,10 @@ def _arm_render(spec: PressSpec) -> Rendered:
     world = World(Scene(name=f"press-{spec.id}", seed=spec.params["scene_seed"], objects=[obj], gelsight_setup="B"))
     try:
         world.settle(0.3)
-        got = press(world, world.scene.objects[0].name)
+        name = world.scene.objects[0].name
+        at = (highest_band_of(world, name) + [spec.x_mm / 1000, spec.y_mm / 1000, 0.0]
+              if spec.params.get("aim") == "highest_band" else None)  # None: top_of (fruit-ripeness, up to 1.5)
+        got = press(world, name, at=at)
     finally:
         world.close()
     ssim = [ssim_volume(got.reference, f) for f in got.frames]

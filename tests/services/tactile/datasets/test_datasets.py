@@ -13,7 +13,14 @@ from typer.testing import CliRunner
 from services.cli.dataset_command import app
 from services.tactile.datasets import STORED_SIZE, DatasetIndex, difference_frames, generate, load_press
 from services.tactile.datasets.dataset import INDEX_COLUMNS
-from services.tactile.datasets.generators import ARM_KINDS, FINETUNE_OBJECTS, FRUIT_GROUPS, get
+from services.tactile.datasets.generators import (
+    ARM_AIM_MAX_MM,
+    ARM_AIM_SD_MM,
+    ARM_KINDS,
+    FINETUNE_OBJECTS,
+    FRUIT_GROUPS,
+    get,
+)
 
 ANALYTIC = [("hardness-pretrain", 5), ("hardness-finetune", 7), ("hardness-unseen-shapes", 4)]
 
@@ -108,6 +115,9 @@ def test_arm_presses_keep_the_fruit_kinds_out_and_spread_over_the_workspace() ->
             low, high = kind(p.kind).stage(p.ripeness).shore00
             assert low <= p.shore00 <= high
     assert {p.split for p in plans} == {"train", "val", "test"}
+    aims = np.array([(p.x_mm, p.y_mm) for p in plans])  # off the top by a centroid's error (generator 1.6)
+    assert np.abs(aims).max() <= ARM_AIM_MAX_MM and 0.7 * ARM_AIM_SD_MM < aims.std() < 1.3 * ARM_AIM_SD_MM
+    assert all(get("fruit-ripeness").plan(i, 0).x_mm == 0.0 for i in range(4))  # the test set aims at the top
 
 
 def test_an_arm_press_on_a_reference_cube(tmp_path: Path) -> None:
