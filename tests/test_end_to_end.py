@@ -20,8 +20,8 @@ from sim_rig.scene import Scene, SceneObject
 
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(900)]  # calibration + a whole stack + two jobs: ~2–4 min
 
-# The shipped CPU model reads single rig presses of fruit with an RMSE of 4.9 Shore 00, and some presses miss
-# by ~15: docs/results/hardness.md, where ripe bananas read ~7 high. This test checks that the pipeline
+# The shipped CPU model reads single rig presses of fruit with an RMSE of 4.8 Shore 00, and some presses miss
+# by ~15: docs/results/hardness.md, where ripe bananas read ~6 high. This test checks that the pipeline
 # delivers the model's value for the right object. The hardness evaluation measures the model's accuracy.
 HARDNESS_TOLERANCE = 20.0
 

@@ -53,7 +53,7 @@ def mirror_mean(y: torch.Tensor, on: bool = True) -> torch.Tensor:
     """(…, 2B) outputs of `with_mirror` inputs → (…, B): each press's mean with its mirror; `y` when not `on`.
 
     A model trained on left-right flipped presses (Augmentation.hflip) should read a press and its mirror
-    alike, yet the shipped one differs by 3–5 Shore 00 (sd) between the two; their mean is steadier (e.g.
+    alike, yet one fine-tuned on the rig differed by 3–5 Shore 00 (sd) between the two; their mean is steadier (e.g.
     fruit-ripeness RMSE 5.39 → 4.87, `services/tactile/hardness/README.md`)."""
     return y.unflatten(-1, (2, y.shape[-1] // 2)).mean(-2) if on else y
 
