@@ -216,12 +216,14 @@ def report(results: list[EvalResult], write: bool = True, update_model_card: boo
     summaries = [summary(r) for r in results]
     table = rows(summaries)
     print(reports.format_table(table))
-    for s in summaries:
-        print(f"{s['backend']}: {s['ms_per_frame']} ms/frame, centroid error median {s['centroid_error_median_mm']}"
-              f" mm, p90 {s['centroid_error_p90_mm']} mm, false positives/scene {s['false_positives_per_scene']}")
+    lines = [f"{s['backend']}: {s['ms_per_frame']} ms/frame, centroid error median {s['centroid_error_median_mm']}"
+             f" mm, p90 {s['centroid_error_p90_mm']} mm, false positives/scene {s['false_positives_per_scene']}"
+             for s in summaries]
+    print("\n".join(lines))
     figures = {"targets": TARGETS, "results": summaries}
     if write:
-        reports.save("segmentation", table, figures, notes=NOTES.format(seed=results[0].config.seed))
+        notes = "\n".join(f"- {line}" for line in lines) + "\n\n" + NOTES.format(seed=results[0].config.seed)
+        reports.save("segmentation", table, figures, notes=notes)
     if update_model_card:
         for r, s in zip(results, summaries, strict=True):
             if r.backend == "dense":

@@ -1,10 +1,11 @@
-"""Per-pixel classes → instances: connected components, majority label, specks dropped."""
+"""Per-pixel classes → instances: connected components, majority label, specks dropped; the class map."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
+from services.segmentation.inference import argmax_planes
 from services.segmentation.instances import box_xyxy, instances
 
 NAMES = ["background", "apple", "lime"]
@@ -26,9 +27,16 @@ def test_a_blob_with_some_wrong_pixels_is_one_instance_with_the_majority_label_a
     classes = np.zeros((40, 40), np.uint8)
     classes[10:30, 10:30] = 2
     classes[10:14, 10:30] = 1  # 20 % of the lime's pixels say apple
-    probs = np.zeros((3, 40, 40), np.float32)
-    probs[2][classes == 2], probs[1][classes == 1] = 0.9, 0.6
-    found = instances(classes, probs, NAMES, min_area_px=10)
+    logits = np.zeros((3, 40, 40), np.float32)
+    logits[2][classes == 2], logits[1][classes == 1] = np.log(18.0), np.log(6.0)  # lime p = 0.9 where it wins
+    found = instances(classes, logits, NAMES, min_area_px=10)
     assert len(found) == 1 and found[0].label == "lime"
-    assert found[0].score == pytest.approx(0.9 * 0.8)
+    lime_where_apple_wins = 1 / (1 + 6 + 1)
+    assert found[0].score == pytest.approx(0.9 * 0.8 + lime_where_apple_wins * 0.2)
     assert found[0].mask.sum() == 400
+
+
+def test_argmax_planes_is_numpy_argmax_ties_included() -> None:
+    rng = np.random.default_rng(0)
+    scores = rng.integers(0, 4, (19, 30, 40)).astype(np.float32)  # many ties: the first plane wins, as argmax
+    assert np.array_equal(argmax_planes(scores), scores.argmax(axis=0))
