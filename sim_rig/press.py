@@ -43,6 +43,17 @@ class Press:
     contact: Literal["gel", "force"] | None  # what ended the search: TactEx's rule, the wrist force, or neither
 
 
+def _surface_height(world: World, body: int, x: float, y: float) -> float | None:
+    """Height of `body`'s surface where a ray straight down at (x, y) meets it; None where it meets something
+    else or nothing (only object geoms are cast against: the arm is not seen)."""
+    geomid = np.zeros(1, np.int32)
+    groups = np.zeros(6, np.uint8)
+    groups[OBJECT_GROUP] = 1
+    dist = mujoco.mj_ray(world.model, world.data, np.array([x, y, 0.5]), np.array([0.0, 0.0, -1.0]), groups, 1, -1,
+                         geomid)
+    return 0.5 - dist if dist >= 0 and world.model.geom_bodyid[geomid[0]] == body else None
+
+
 def top_of(world: World, name: str) -> np.ndarray:
     """The object's surface straight above its centre of mass (ray cast down; the arm is not seen).
 
@@ -53,15 +64,8 @@ def top_of(world: World, name: str) -> np.ndarray:
     slip between its triangles to the table."""
     body = world.model.body(name).id
     x, y, _ = world.data.xipos[body]
-    geomid = np.zeros(1, np.int32)
-    groups = np.zeros(6, np.uint8)
-    groups[OBJECT_GROUP] = 1
-    heights = []
-    for dx, dy in ((0, 0), (1e-3, 0), (-1e-3, 0), (0, 1e-3), (0, -1e-3)):
-        dist = mujoco.mj_ray(world.model, world.data, np.array([x + dx, y + dy, 0.5]), np.array([0.0, 0.0, -1.0]),
-                             groups, 1, -1, geomid)
-        if dist >= 0 and world.model.geom_bodyid[geomid[0]] == body:
-            heights.append(0.5 - dist)
+    heights = [h for dx, dy in ((0, 0), (1e-3, 0), (-1e-3, 0), (0, 1e-3), (0, -1e-3))
+               if (h := _surface_height(world, body, x + dx, y + dy)) is not None]
     if not heights:
         raise ValueError(f"{name}: no surface of it above its centre of mass")
     return np.array([x, y, max(heights)])
@@ -76,16 +80,9 @@ def highest_band_of(world: World, name: str, band_m: float = TOP_BAND_M, step_m:
     body = world.model.body(name).id
     x0, y0, _ = world.data.xipos[body]
     reach = next(o for o in world.scene.objects if o.name == name).footprint_radius_m() + 0.01
-    geomid = np.zeros(1, np.int32)
-    groups = np.zeros(6, np.uint8)
-    groups[OBJECT_GROUP] = 1
-    hits = []
-    for dx in np.arange(-reach, reach + 1e-9, step_m):
-        for dy in np.arange(-reach, reach + 1e-9, step_m):
-            dist = mujoco.mj_ray(world.model, world.data, np.array([x0 + dx, y0 + dy, 0.5]),
-                                 np.array([0.0, 0.0, -1.0]), groups, 1, -1, geomid)
-            if dist >= 0 and world.model.geom_bodyid[geomid[0]] == body:
-                hits.append((x0 + dx, y0 + dy, 0.5 - dist))
+    grid = np.arange(-reach, reach + 1e-9, step_m)
+    hits = [(x0 + dx, y0 + dy, h) for dx in grid for dy in grid
+            if (h := _surface_height(world, body, x0 + dx, y0 + dy)) is not None]
     if not hits:
         raise ValueError(f"{name}: no surface of it under the ray grid")
     points = np.array(hits)
