@@ -24,13 +24,10 @@ import numpy as np  # noqa: E402
 
 from services.core import reports  # noqa: E402
 from services.segmentation.backends import BackendContext, make_backend  # noqa: E402
-from services.segmentation.centroid import Pinhole  # noqa: E402
 from services.segmentation.dataset import SETTLE_S, scene_for  # noqa: E402
 from services.segmentation.detector import detect  # noqa: E402
-from services.segmentation.evaluation import MATCH_IOU  # noqa: E402
-from services.segmentation.metrics import mask_iou  # noqa: E402
+from services.segmentation.evaluation import MATCH_IOU, best_match, capture  # noqa: E402
 from services.segmentation.settings import SegmentationSettings  # noqa: E402
-from services.sensors.depth import median_depth  # noqa: E402
 from sim_rig.objects.catalogue import PRODUCE  # noqa: E402
 from sim_rig.press import highest_band_of, top_of  # noqa: E402
 from sim_rig.segmentation import TruthMasks  # noqa: E402
@@ -53,22 +50,17 @@ def aims_in_scene(index: int, backends: dict, current: dict) -> dict[str, list[A
     masks = TruthMasks(world)
     try:
         world.settle(SETTLE_S)
-        frames = [world.render_rgbd(noise=True) for _ in range(DEPTH_FRAMES)]
-        rgb, depth = frames[-1][0], median_depth([d for _, d in frames])
-        instances, kinds = masks.instance_map(), masks.kinds
-        current["truth"] = (instances, kinds)
-        camera, base_T_camera = Pinhole(*world.intrinsics()), world.camera_truth()
+        frame = capture(world, masks, DEPTH_FRAMES)
+        current["truth"] = (frame.instances, frame.kinds)
         names = [o.name for o in world.scene.objects]
         band = {n: highest_band_of(world, n) for n in names}
         com_top = {n: top_of(world, n) for n in names}
         out: dict[str, list[Aim]] = {}
         for backend_name, backend in backends.items():
-            found = detect(backend, rgb, depth, sorted(PRODUCE), camera, base_T_camera)
+            found = detect(backend, frame.rgb, frame.depth, sorted(PRODUCE), frame.camera, frame.base_T_camera)
             out[backend_name] = []
-            for k, kind in enumerate(kinds):
-                mask = instances == k + 1
-                iou, j = max(((mask_iou(d.mask, mask), j) for j, d in enumerate(found) if d.label == kind),
-                             default=(0.0, -1))
+            for k, kind in enumerate(frame.kinds):
+                iou, j = best_match(found, frame.instances == k + 1, kind)
                 if iou < MATCH_IOU or found[j].top_base is None:
                     continue
                 p, name = found[j].top_base, names[k]

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import statistics
 import time
+from collections.abc import Container
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -102,18 +103,29 @@ class Frame:
     camera: Pinhole
 
 
+def capture(world: World, masks: TruthMasks, depth_frames: int) -> Frame:
+    """The settled `world` as the service would see it, with its truth."""
+    frames = [world.render_rgbd(noise=True) for _ in range(depth_frames)]
+    return Frame(frames[-1][0], median_depth([d for _, d in frames]), world.render_rgbd(noise=False)[1],
+                 masks.instance_map(), masks.kinds, [t.position for t in world.truth()], world.camera_truth(),
+                 Pinhole(*world.intrinsics()))
+
+
 def render_frame(seed: int, index: int, depth_frames: int) -> Frame:
     world = World(scene_for(seed, index))
     masks = TruthMasks(world)
     try:
         world.settle(SETTLE_S)
-        frames = [world.render_rgbd(noise=True) for _ in range(depth_frames)]
-        return Frame(frames[-1][0], median_depth([d for _, d in frames]), world.render_rgbd(noise=False)[1],
-                     masks.instance_map(), masks.kinds, [t.position for t in world.truth()], world.camera_truth(),
-                     Pinhole(*world.intrinsics()))
+        return capture(world, masks, depth_frames)
     finally:
         masks.close()
         world.close()
+
+
+def best_match(detections: list, mask: np.ndarray, kind: str, used: Container[int] = ()) -> tuple[float, int]:
+    """(IoU, index) of the unused detection of `kind` that overlaps `mask` most; (0.0, -1) when there is none."""
+    return max(((mask_iou(d.mask, mask), j) for j, d in enumerate(detections) if d.label == kind and j not in used),
+               default=(0.0, -1))
 
 
 def grade(result: EvalResult, frame: Frame, detections: list) -> None:
@@ -121,8 +133,7 @@ def grade(result: EvalResult, frame: Frame, detections: list) -> None:
     used: set[int] = set()
     for k, kind in enumerate(frame.kinds):
         mask = frame.instances == k + 1
-        scored = [(mask_iou(d.mask, mask), j) for j, d in enumerate(detections) if d.label == kind and j not in used]
-        iou, j = max(scored, default=(0.0, -1))
+        iou, j = best_match(detections, mask, kind, used)
         truth = truth_centroid(mask, frame.clean, frame.camera, frame.base_T_camera)
         if iou < MATCH_IOU or truth is None or detections[j].centroid_base is None:
             result.objects.append(ObjectResult(kind, iou, None, None))
