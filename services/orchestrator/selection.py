@@ -30,7 +30,8 @@ def select(plan: AnalysisPlan, detections: list[Detection]) -> Selection:
     targets: list[Detection] = []
     missing: list[ObjectReport] = []
     for planned in plan.objects:
-        of_kind = [d for d in found if d.label == planned.kind and d not in targets]
+        # by identity: detections compare by value, masks included, and numpy masks have no truth value
+        of_kind = [d for d in found if d.label == planned.kind and all(d is not t for t in targets)]
         wanted = planned.count or (1 if plan.intent == "single" else len(of_kind))
         targets += of_kind[:wanted]
         missing += [ObjectReport(kind=planned.kind) for _ in range(max(wanted - len(of_kind), 0 if of_kind else 1))]
@@ -44,9 +45,9 @@ def press_order(targets: list[Detection]) -> list[Detection]:
     todo, path = list(targets[1:]), [targets[0]]
     while todo:
         last = path[-1].centroid_base
-        nearest = min(todo, key=lambda d: (d.centroid_base.x - last.x) ** 2 + (d.centroid_base.y - last.y) ** 2)
-        todo.remove(nearest)
-        path.append(nearest)
+        nearest = min(range(len(todo)), key=lambda i: (todo[i].centroid_base.x - last.x) ** 2
+                      + (todo[i].centroid_base.y - last.y) ** 2)
+        path.append(todo.pop(nearest))  # by index: `list.remove` compares detections, masks included
     return path
 
 

@@ -48,6 +48,18 @@ def test_press_order_is_a_nearest_neighbour_path() -> None:
     assert press_order([]) == []
 
 
+def test_detections_alike_but_for_their_masks_are_selected_and_ordered() -> None:
+    """The oracle scores every detection 1.0: two limes then differ only in mask and place, and comparing
+    them by value reaches the masks (numpy arrays have no truth value)."""
+    first, second = det("lime", 1.0, 0.0, 0.0), det("lime", 1.0, 0.2, 0.0)
+    first.mask[0, 0], second.mask[1, 1] = True, True
+    far, near = det("apple", 1.0, 0.5, 0.0), det("lime", 1.0, 0.1, 0.0)
+    near.mask[2, 2] = True
+    chosen = select(plan("multiple", ("lime", 2), ("lime", 1)), [first, second, near])
+    assert [d is x for d, x in zip(chosen.targets, (first, second, near), strict=True)] == [True] * 3
+    assert [d.centroid_base.x for d in press_order([first, far, second, near])] == [0.0, 0.1, 0.2, 0.5]
+
+
 def test_an_object_is_where_its_top_is_unless_that_is_far_from_its_centroid() -> None:
     lime = det("lime", 0.9, -0.1, -0.4)
     assert where(lime) == lime.centroid_base  # no top: the centroid
