@@ -214,6 +214,14 @@ class World:
             depth = self._depth_noise(depth)
         return rgb, depth
 
+    def still_depth_frames(self, n: int) -> list[np.ndarray]:
+        """`n` consecutive noisy depth frames of a scene that does not move: one render, `n` noise draws
+        (what `render_rgbd` gives `n` times over, at the cost of one render)."""
+        if self._camera is None:
+            self.render_rgbd(noise=False)
+        _, depth = self._camera.render(self.data)
+        return [self._depth_noise(depth) for _ in range(n)]
+
     def _depth_noise(self, depth: np.ndarray) -> np.ndarray:
         """RealSense-like: σ_z ∝ z², and holes where depth jumps (object edges).
 

@@ -33,6 +33,8 @@ def train(
     lr: Annotated[float | None, typer.Option("--lr")] = None,
     object_crop_p: Annotated[float | None, typer.Option("--object-crop-p", min=0, max=1)] = None,
     background_weight: Annotated[float | None, typer.Option("--background-weight", min=0)] = None,
+    depth: Annotated[bool, typer.Option("--depth/--no-depth", help="RGB-D input (renders with depth); from an RGB "
+                                        "--init model it starts as that model")] = False,
 ) -> None:
     """Render rig scenes with exact masks (resumable) and train the dense segmenter on them (seeded)."""
     os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco
@@ -48,7 +50,8 @@ def train(
     data_card = generate_dataset(data, scenes, seed=data_seed, workers=workers, command=command)
     given = {"steps": steps, "crop": crop, "batch": batch, "lr": lr, "object_crop_p": object_crop_p,
              "background_weight": background_weight}
-    config = replace(TrainConfig(seed=seed, threads=threads), **{k: v for k, v in given.items() if v is not None})
+    config = replace(TrainConfig(seed=seed, threads=threads, depth=depth),
+                     **{k: v for k, v in given.items() if v is not None})
     card = run(data, out or MODELS_DIR / DEFAULT_MODEL_ID, config, command=command, data_card=data_card, init=init)
     print(json.dumps({"out": str(out or MODELS_DIR / DEFAULT_MODEL_ID), **card["validation"],
                       "seconds": card["train"]["seconds"]}))

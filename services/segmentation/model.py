@@ -5,6 +5,9 @@ across at 640×480) and the centroid needs sharp mask edges. To stay inside the 
 runs at quarter resolution without losing pixels: the input is folded 4×4 → 48 channels (pixel unshuffle)
 and the head predicts 4×4 sub-pixel logits that are unfolded again (pixel shuffle), so every output
 pixel still has its own logit. Channels are in the model card, so a wider configuration loads the same way.
+
+With `depth` the input has a fourth plane, the encoded depth (`inference.depth_plane`): kinds of one colour
+(a ripe tomato and an apple, an unripe tomato and a pear) differ in size, which depth shows and colour does not.
 """
 
 from __future__ import annotations
@@ -20,13 +23,19 @@ class UNetConfig:
     classes: int
     widths: tuple[int, ...] = (48, 64, 96, 128)
     fold: int = 4  # pixel-unshuffle factor at the input (and shuffle at the output)
+    depth: bool = False  # RGB-D input (4 planes) rather than RGB
+
+    @property
+    def in_planes(self) -> int:
+        return 4 if self.depth else 3
 
     def to_dict(self) -> dict:
         return asdict(self)
 
     @classmethod
     def from_dict(cls, data: dict) -> UNetConfig:
-        return cls(classes=int(data["classes"]), widths=tuple(int(w) for w in data["widths"]), fold=int(data["fold"]))
+        return cls(classes=int(data["classes"]), widths=tuple(int(w) for w in data["widths"]), fold=int(data["fold"]),
+                   depth=bool(data.get("depth", False)))  # cards before RGB-D models have no "depth"
 
 
 def _block(c_in: int, c_out: int) -> nn.Sequential:
@@ -36,7 +45,8 @@ def _block(c_in: int, c_out: int) -> nn.Sequential:
 
 
 class UNet(nn.Module):
-    """Input N×3×H×W in [0, 1] (H, W multiples of `stride`); output N×classes×H×W logits."""
+    """Input N×3×H×W in [0, 1] (N×4×H×W with the depth plane; H, W multiples of `stride`); output
+    N×classes×H×W logits."""
 
     def __init__(self, config: UNetConfig) -> None:
         super().__init__()
@@ -44,7 +54,7 @@ class UNet(nn.Module):
         widths = config.widths
         fold = config.fold
         self.unfold_input, self.fold_output = nn.PixelUnshuffle(fold), nn.PixelShuffle(fold)
-        self.down = nn.ModuleList([_block(3 * fold * fold, widths[0])] +
+        self.down = nn.ModuleList([_block(config.in_planes * fold * fold, widths[0])] +
                                   [_block(widths[i - 1], widths[i]) for i in range(1, len(widths))])
         self.up = nn.ModuleList([nn.ConvTranspose2d(widths[i], widths[i - 1], 2, stride=2)
                                  for i in range(len(widths) - 1, 0, -1)])
@@ -65,3 +75,15 @@ class UNet(nn.Module):
         for up, merge, skip in zip(self.up, self.merge, reversed(skips[:-1]), strict=True):
             x = merge(torch.cat([up(x), skip], dim=1))
         return self.fold_output(self.head(x))
+
+
+def with_depth_input(rgb_state: dict[str, torch.Tensor], config: UNetConfig) -> dict[str, torch.Tensor]:
+    """An RGB model's weights for the RGB-D network of `config`: the first convolution gains zero weights for the
+    depth plane's folded channels (pixel unshuffle keeps each input plane's channels together, RGB's first), so
+    the RGB-D network starts out computing exactly what the RGB one did."""
+    state = dict(rgb_state)
+    key = "down.0.0.weight"
+    weight = state[key]
+    extra = config.fold * config.fold * (config.in_planes - 3)
+    state[key] = torch.cat([weight, weight.new_zeros(weight.shape[0], extra, *weight.shape[2:])], dim=1)
+    return state

@@ -1,5 +1,6 @@
 """Training of the dense segmenter on rig renders: seeded object-centred crops, cross-entropy, AdamW
-with a one-cycle schedule; validation mIoU on the dataset's last scenes; saves weights + model card."""
+with a one-cycle schedule; validation mIoU on the dataset's last scenes; saves weights + model card.
+`depth` trains an RGB-D network (renders with depth needed); from an RGB `init` it starts as that model."""
 
 from __future__ import annotations
 
@@ -14,10 +15,10 @@ import torch._dynamo  # noqa: F401 - see below
 from torch.nn import functional
 
 from services.segmentation.dataset import Sample, read_sample, sample_paths
-from services.segmentation.inference import predict_classes
+from services.segmentation.inference import depth_plane, predict_classes
 from services.segmentation.labels import PRODUCE_CLASSES
 from services.segmentation.metrics import class_iou
-from services.segmentation.model import UNet, UNetConfig
+from services.segmentation.model import UNet, UNetConfig, with_depth_input
 from services.segmentation.store import load_model, save_model
 
 log = logging.getLogger(__name__)
@@ -40,22 +41,30 @@ class TrainConfig:
     background_weight: float = 1.0  # < 1 puts the loss on telling kinds apart rather than on the table
     widths: tuple[int, ...] = field(default_factory=lambda: UNetConfig(classes=1).widths)
     fold: int = UNetConfig(classes=1).fold
+    depth: bool = False  # RGB-D input
 
 
 def split(paths: list[Path], val_fraction: float) -> tuple[list[Path], list[Path]]:
-    n_val = max(1, round(len(paths) * val_fraction)) if len(paths) > 1 else 0
+    n_val = max(1, round(len(paths) * val_fraction)) if len(paths) > 1 and val_fraction > 0 else 0
     return paths[: len(paths) - n_val], paths[len(paths) - n_val:]
 
 
+class NoDepthInRenders(ValueError):
+    """An RGB-D model was asked for on renders made without depth."""
+
+
 class CropSampler:
-    """Seeded random crops (with flips) from samples held in memory."""
+    """Seeded random crops (with flips) from samples held in memory; with `config.depth` the depth plane
+    travels as a fourth image channel."""
 
     def __init__(self, samples: list[Sample], config: TrainConfig) -> None:
         self.samples, self.config = samples, config
         self.rng = np.random.default_rng(config.seed)
         self.objects = [np.argwhere(s.classes > 0) for s in samples]
+        # uint8 RGB + float32 depth plane kept apart, so RGB-only training holds no float copies
+        self.depth = [depth_plane(s.depth) for s in samples] if config.depth else None
 
-    def _one(self) -> tuple[np.ndarray, np.ndarray]:
+    def _one(self) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         i = int(self.rng.integers(len(self.samples)))
         sample, size = self.samples[i], self.config.crop
         h, w = sample.classes.shape
@@ -66,25 +75,34 @@ class CropSampler:
         else:
             cy, cx = self.rng.integers(h), self.rng.integers(w)
         y0, x0 = int(np.clip(cy - size // 2, 0, h - size)), int(np.clip(cx - size // 2, 0, w - size))
-        rgb, label = sample.rgb[y0:y0 + size, x0:x0 + size], sample.classes[y0:y0 + size, x0:x0 + size]
+        window = (slice(y0, y0 + size), slice(x0, x0 + size))
+        rgb, label = sample.rgb[window], sample.classes[window]
+        depth = self.depth[i][window] if self.depth is not None else None
+        flips = []
         if self.rng.random() < 0.5:
-            rgb, label = rgb[:, ::-1], label[:, ::-1]
+            flips.append((slice(None), slice(None, None, -1)))
         if self.rng.random() < 0.5:
-            rgb, label = rgb[::-1], label[::-1]
-        return rgb, label
+            flips.append((slice(None, None, -1),))
+        for flip in flips:
+            rgb, label = rgb[flip], label[flip]
+            depth = depth[flip] if depth is not None else None
+        return rgb, label, depth
 
     def batch(self) -> tuple[torch.Tensor, torch.Tensor]:
-        pairs = [self._one() for _ in range(self.config.batch)]
-        rgb = np.stack([p[0] for p in pairs])
-        label = np.stack([p[1] for p in pairs])
-        gain = self.rng.uniform(0.9, 1.1, (len(pairs), 1, 1, 1))  # exposure jitter; hue is the class cue, kept
+        crops = [self._one() for _ in range(self.config.batch)]
+        rgb = np.stack([c[0] for c in crops])
+        label = np.stack([c[1] for c in crops])
+        gain = self.rng.uniform(0.9, 1.1, (len(crops), 1, 1, 1))  # exposure jitter; hue is the class cue, kept
         x = torch.from_numpy(np.clip(rgb.astype(np.float32) / 255.0 * gain, 0, 1).astype(np.float32))
-        return x.permute(0, 3, 1, 2).contiguous(), torch.from_numpy(label.astype(np.int64))
+        x = x.permute(0, 3, 1, 2)
+        if self.depth is not None:
+            x = torch.cat([x, torch.from_numpy(np.stack([c[2] for c in crops]))[:, None]], dim=1)
+        return x.contiguous(), torch.from_numpy(label.astype(np.int64))
 
 
 def validate(network: UNet, samples: list[Sample]) -> dict:
     network.eval()
-    ious = [class_iou(predict_classes(network, s.rgb)[0], s.classes, len(PRODUCE_CLASSES)) for s in samples]
+    ious = [class_iou(predict_classes(network, s.rgb, s.depth)[0], s.classes, len(PRODUCE_CLASSES)) for s in samples]
     per_class: dict[str, list[float]] = {}
     for iou in ious:
         for c, value in iou.items():
@@ -106,12 +124,19 @@ def train(data: Path, out: Path, config: TrainConfig, command: str = "", data_ca
         raise FileNotFoundError(f"no scenes in {data} (render them first)")
     train_paths, val_paths = split(paths, config.val_fraction)
     train_samples = [read_sample(p) for p in train_paths]
+    if config.depth and any(s.depth is None for s in train_samples):
+        raise NoDepthInRenders(f"{data} holds renders without depth; render an RGB-D set into a new folder")
     sampler = CropSampler(train_samples, config)
-    network = UNet(UNetConfig(classes=len(PRODUCE_CLASSES), widths=config.widths, fold=config.fold))
+    network_config = UNetConfig(classes=len(PRODUCE_CLASSES), widths=config.widths, fold=config.fold,
+                                depth=config.depth)
+    network = UNet(network_config)
     history: list[dict] = []
     if init is not None:
         start_from = load_model(init)
-        network.load_state_dict(start_from.network.state_dict())
+        state = start_from.network.state_dict()
+        if config.depth and not start_from.network.config.depth:
+            state = with_depth_input(state, network_config)
+        network.load_state_dict(state)
         history = [*start_from.card.get("history", []), {**start_from.card["train"],
                                                          "command": start_from.card.get("command", "")}]
     weights = torch.ones(len(PRODUCE_CLASSES))

@@ -74,6 +74,16 @@ def test_depth_noise_grows_with_distance_and_leaves_holes_at_edges() -> None:
     assert (noisy == 0).sum() > 0
 
 
+def test_still_depth_frames_are_independent_noise_draws_over_one_render() -> None:
+    world = World(generate(5, 4))
+    clean = world.render_rgbd(noise=False)[1]
+    frames = world.still_depth_frames(3)
+    assert len(frames) == 3 and all(f.shape == clean.shape and f.dtype == np.float32 for f in frames)
+    assert not np.array_equal(frames[0], frames[1])
+    valid = (frames[0] > 0) & (clean > 0)
+    assert 0.0003 < np.abs(frames[0] - clean)[valid].mean() < 0.01
+
+
 @pytest.mark.parametrize("resolution", ["640x480", "1280x720"])
 def test_camera_resolutions(resolution: str) -> None:
     scene = Scene(camera={"resolution": resolution})

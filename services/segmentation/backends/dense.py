@@ -25,7 +25,7 @@ class DenseBackend(SegmentationBackend):
         return [c for c in self.loaded.classes if c != BACKGROUND]
 
     def detect(self, rgb: np.ndarray, depth: np.ndarray, labels: list[str]) -> list[Instance]:
-        classes, logits = predict_classes(self.loaded.network, rgb)
+        classes, logits = predict_classes(self.loaded.network, rgb, depth)
         found = instances(classes, logits, self.loaded.classes, self.min_area_px,
                           background=self.loaded.classes.index(BACKGROUND))
         return [i for i in found if i.label in labels and i.score >= self.min_score]
