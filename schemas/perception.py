@@ -17,6 +17,8 @@ class Detection(Message):
     centroid_base: Vector3 | None = Field(None, description="metres, robot base frame")
     top_base: Vector3 | None = Field(None, description="metres, robot base frame: the highest visible part, where"
                                      " the probe presses (the centroid lies on the side the camera sees)")
+    place_base: Vector3 | None = Field(None, description="metres, robot base frame: where the object is, as the "
+                                       "answer says it: the top, or the middle of a long object's visible extent")
 
 
 class DetectRequest(Message):

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from schemas.analysis import AnalysisPlan, ObjectReport
@@ -51,15 +50,7 @@ def press_order(targets: list[Detection]) -> list[Detection]:
     return path
 
 
-TOP_NEAR_CENTROID_M = 0.025  # round fruit: 10-20 mm apart; a carrot's thick end: ~50 mm from its middle
-
-
 def where(detection: Detection) -> Vector3 | None:
-    """Where the object is: its top, unless that lies far from the centroid. On 12 of 18 kinds the top is
-    1-4 mm from the point above the centre, the TactEx centroid 5-19 mm towards the oblique camera; on a
-    long tapered one (a carrot) the ridge peaks near one end, and the centroid is the better guess."""
-    top, centre = detection.top_base, detection.centroid_base
-    if top is None or centre is None:
-        return centre
-    near = math.hypot(top.x - centre.x, top.y - centre.y) <= TOP_NEAR_CENTROID_M
-    return top if near else centre
+    """Where the answer says the object is: the segmentation's `place_base` (its top, or a long object's
+    middle; `services.segmentation.centroid.place`), else its centroid."""
+    return detection.place_base or detection.centroid_base

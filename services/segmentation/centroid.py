@@ -6,7 +6,8 @@
 3. The centroid is the coordinate-wise median of the inner mask's back-projected 3-D points, in the
    camera frame (OpenCV axes: x right, y down, z forward), then mapped with base_T_camera.
 
-`top` is where the probe presses: the highest visible part, not the centroid (see its docstring).
+`top` is where the probe presses: the highest visible part, not the centroid (see its docstring); `place` is
+where the answer says the object is (the top, or a long object's middle).
 """
 
 from __future__ import annotations
@@ -86,10 +87,50 @@ def top(mask: np.ndarray, depth: np.ndarray, camera: Pinhole, base_T_camera: np.
     Not the centroid: a camera looking down at a slant sees one side of a fruit, so the median of the
     visible surface sits ~13 mm off the top towards the camera, on a slope. A press there reads hardness
     badly: in the rig a lime read 86 for 69 Shore 00 from 8 mm off the top. None when no inner pixel has depth."""
+    base = _base_points(mask, depth, camera, base_T_camera, band_px)
+    return None if base is None else _top_of(base)
+
+
+def _base_points(mask: np.ndarray, depth: np.ndarray, camera: Pinhole, base_T_camera: np.ndarray,
+                 band_px: int) -> np.ndarray | None:
     found = inner_points(mask, depth, camera, band_px)
-    if found is None:
-        return None
-    base = to_base(found[2], base_T_camera)
+    return None if found is None else to_base(found[2], base_T_camera)
+
+
+def _top_of(base: np.ndarray) -> np.ndarray:
     height = float(np.percentile(base[:, 2], 98))
     near = base[base[:, 2] >= height - TOP_BAND_M]
     return np.array([float(np.median(near[:, 0])), float(np.median(near[:, 1])), height])
+
+
+# Visible length over width (1st–99th percentile along and across the principal axis on the table) from which
+# an object counts as long. Measured on 30 generated scenes: carrot 6.5–7.2, banana 4.6–5.5, corn and zucchini
+# ~5; every other kind 1.2–2.5 (a lying lemon, mango or strawberry included).
+LONG_RATIO = 3.0
+EXTENT_PERCENTILES = (1, 99)
+
+
+def _extent(points_xy: np.ndarray) -> tuple[np.ndarray, float]:
+    """Middle of the points' extent along and across their principal axis, and the extent's length / width."""
+    mean = points_xy.mean(axis=0)
+    axes = np.linalg.svd(points_xy - mean, full_matrices=False)[2]
+    along = (points_xy - mean) @ axes.T
+    lo, hi = np.percentile(along, EXTENT_PERCENTILES, axis=0)
+    size = hi - lo
+    return mean + ((lo + hi) / 2) @ axes, float(size[0] / max(size[1], 1e-9))
+
+
+def place(mask: np.ndarray, depth: np.ndarray, camera: Pinhole, base_T_camera: np.ndarray,
+          band_px: int = 5) -> np.ndarray | None:
+    """Where the object is (base frame), for the answer: its top (`top`), except on a long object, whose top
+    can lie at one end (a carrot's ridge peaks at its thick end, ~50 mm from its middle): there, the middle of
+    its visible extent along its long axis, at the visible surface's median height. On 116 objects of 30
+    generated scenes this lies 3.5 mm (mean) from the object's origin, the top 4.4 and the centroid 13.5.
+    None when no inner pixel has depth."""
+    base = _base_points(mask, depth, camera, base_T_camera, band_px)
+    if base is None:
+        return None
+    middle, ratio = _extent(base[:, :2])
+    if ratio < LONG_RATIO:
+        return _top_of(base)
+    return np.array([float(middle[0]), float(middle[1]), float(np.median(base[:, 2]))])

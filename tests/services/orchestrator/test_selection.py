@@ -60,11 +60,9 @@ def test_detections_alike_but_for_their_masks_are_selected_and_ordered() -> None
     assert [d.centroid_base.x for d in press_order([first, far, second, near])] == [0.0, 0.1, 0.2, 0.5]
 
 
-def test_an_object_is_where_its_top_is_unless_that_is_far_from_its_centroid() -> None:
+def test_an_object_is_at_its_place_else_at_its_centroid() -> None:
     lime = det("lime", 0.9, -0.1, -0.4)
-    assert where(lime) == lime.centroid_base  # no top: the centroid
-    top = Vector3(x=-0.11, y=-0.41, z=0.045)  # 14 mm away: the top
-    assert where(lime.model_copy(update={"top_base": top})) == top
-    far = Vector3(x=-0.14, y=-0.40, z=0.03)  # 40 mm away, as at a carrot's thick end: the centroid
-    assert where(lime.model_copy(update={"top_base": far})) == lime.centroid_base
+    assert where(lime) == lime.centroid_base  # no place (a backend's detection without one): the centroid
+    place = Vector3(x=-0.11, y=-0.41, z=0.045)
+    assert where(lime.model_copy(update={"place_base": place})) == place
     assert where(det("banana", 0.8, 0.0, 0.0, base=False)) is None

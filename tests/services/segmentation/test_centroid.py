@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from services.segmentation.centroid import Pinhole, backproject, centroid, inner_mask, to_base, top
+from services.segmentation.centroid import Pinhole, backproject, centroid, inner_mask, place, to_base, top
 from services.segmentation.evaluation import truth_centroid
 from services.sensors.depth import median_depth
 
@@ -88,3 +88,32 @@ def test_rendered_scene_centroids_match_rig_truth_within_3_mm() -> None:
         assert np.hypot(*(press[:2] - truth_top[:2])) < 0.013, obj.name
         offsets.append((np.hypot(*(press[:2] - truth_top[:2])), np.hypot(*(estimate[:2] - truth_top[:2]))))
     assert np.mean([p for p, _ in offsets]) < np.mean([c for _, c in offsets]) / 2
+
+
+@pytest.mark.parametrize("yaw_deg", [0.0, 60.0, 120.0])
+def test_the_place_of_a_long_object_is_its_middle_and_of_a_round_one_its_top(yaw_deg: float) -> None:
+    """A lying carrot's ridge peaks at its thick end: there the answer's place is the middle of the visible
+    extent, near the carrot's origin; a lime's place is its top."""
+    from sim_rig.scene import Scene, SceneObject
+    from sim_rig.segmentation import TruthMasks
+    from sim_rig.world import World
+
+    scene = Scene(seed=3, objects=[SceneObject(kind="carrot", length_mm=180, x=-0.05, y=-0.50, yaw_deg=yaw_deg),
+                                   SceneObject(kind="lime", x=-0.20, y=-0.42)])
+    world = World(scene)
+    masks = TruthMasks(world)
+    try:
+        world.settle(0.2)
+        depth = median_depth(world.still_depth_frames(10))
+        instance_map = masks.instance_map()
+        base_T_camera, camera = world.camera_truth(), Pinhole(*world.intrinsics())
+        origins = {t.name: np.array(t.position[:2]) for t in world.truth()}
+    finally:
+        masks.close()
+        world.close()
+    carrot, lime = (instance_map == k + 1 for k in range(2))
+    carrot_place, carrot_top = place(carrot, depth, camera, base_T_camera), top(carrot, depth, camera, base_T_camera)
+    origin = origins[scene.objects[0].name or "carrot_0"]
+    assert np.hypot(*(carrot_top[:2] - origin)) > 0.03  # the thick end
+    assert np.hypot(*(carrot_place[:2] - origin)) < 0.01
+    assert np.array_equal(place(lime, depth, camera, base_T_camera), top(lime, depth, camera, base_T_camera))
