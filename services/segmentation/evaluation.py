@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from schemas.base import Vector3
 from services.core import reports
 from services.segmentation.backends import BackendContext, make_backend
 from services.segmentation.centroid import Pinhole, backproject, to_base
@@ -57,6 +58,7 @@ class ObjectResult:
     error_mm: float | None  # None when not found
     centre_xy_mm: float | None  # horizontal offset of the centroid from the object's body centre
     top_xy_mm: float | None = None  # the same for the press point (Detection.top_base)
+    place_xy_mm: float | None = None  # the same for where the answer says it is (Detection.place_base)
 
     @property
     def success(self) -> bool:
@@ -128,6 +130,10 @@ def best_match(detections: list, mask: np.ndarray, kind: str, used: Container[in
                default=(0.0, -1))
 
 
+def _off_centre_mm(point: Vector3 | None, centre: tuple[float, float, float]) -> float | None:
+    return None if point is None else float(np.hypot(point.x - centre[0], point.y - centre[1]) * 1000)
+
+
 def grade(result: EvalResult, frame: Frame, detections: list) -> None:
     """Match each truth object to its best same-kind detection and record IoU, error, offset."""
     used: set[int] = set()
@@ -142,11 +148,9 @@ def grade(result: EvalResult, frame: Frame, detections: list) -> None:
         c = detections[j].centroid_base
         estimate = np.array([c.x, c.y, c.z])
         centre = frame.centres[k]
-        press = detections[j].top_base
         result.objects.append(ObjectResult(kind, iou, float(np.linalg.norm(estimate - truth) * 1000),
-                                           float(np.hypot(estimate[0] - centre[0], estimate[1] - centre[1]) * 1000),
-                                           None if press is None else
-                                           float(np.hypot(press.x - centre[0], press.y - centre[1]) * 1000)))
+                                           _off_centre_mm(c, centre), _off_centre_mm(detections[j].top_base, centre),
+                                           _off_centre_mm(detections[j].place_base, centre)))
     result.false_positives += len(detections) - len(used)
 
 
@@ -187,6 +191,7 @@ def summary(result: EvalResult) -> dict:
     errors = [o.error_mm for o in result.objects if o.error_mm is not None]
     offsets = [o.centre_xy_mm for o in result.objects if o.centre_xy_mm is not None]
     top_offsets = [o.top_xy_mm for o in result.objects if o.top_xy_mm is not None]
+    place_offsets = [o.place_xy_mm for o in result.objects if o.place_xy_mm is not None]
     ms = statistics.median(result.frame_ms) if result.frame_ms else None
     min_success = min(v["success"] for v in per_kind.values()) if per_kind else 0.0
     return {"backend": result.backend, "model_id": result.model_id, "scenes": result.config.scenes,
@@ -195,6 +200,8 @@ def summary(result: EvalResult) -> dict:
             "centroid_error_p90_mm": round(float(np.percentile(errors, 90)), 2) if errors else None,
             "centre_xy_offset_mm": round(float(np.mean(offsets)), 2) if offsets else None,
             "top_xy_offset_mm": round(float(np.mean(top_offsets)), 2) if top_offsets else None,
+            "place_xy_offset_mm": round(float(np.mean(place_offsets)), 2) if place_offsets else None,
+            "place_xy_offset_max_mm": round(float(np.max(place_offsets)), 2) if place_offsets else None,
             "false_positives_per_scene": round(result.false_positives / max(result.config.scenes, 1), 3),
             "ms_per_frame": round(ms, 1) if ms is not None else None, "min_success_per_kind": min_success,
             "per_kind": per_kind,
@@ -228,8 +235,9 @@ def report(results: list[EvalResult], write: bool = True, update_model_card: boo
     table = rows(summaries)
     print(reports.format_table(table))
     lines = [f"{s['backend']}: {s['ms_per_frame']} ms/frame, centroid error median {s['centroid_error_median_mm']}"
-             f" mm, p90 {s['centroid_error_p90_mm']} mm, false positives/scene {s['false_positives_per_scene']}"
-             for s in summaries]
+             f" mm, p90 {s['centroid_error_p90_mm']} mm, false positives/scene {s['false_positives_per_scene']};"
+             f" from the body centre: centroid {s['centre_xy_offset_mm']}, top {s['top_xy_offset_mm']}, place"
+             f" {s['place_xy_offset_mm']} (max {s['place_xy_offset_max_mm']}) mm" for s in summaries]
     print("\n".join(lines))
     figures = {"targets": TARGETS, "results": summaries}
     if write:
@@ -248,4 +256,6 @@ NOTES = ("Held-out generated scenes (seed {seed}, disjoint from the training ren
          "Truth centroid: median of the object's visible surface points (exact mask, noise-free depth); "
          "found: a detection of the right kind with IoU ≥ 0.5; success: found and centroid within 5 mm. "
          "mIoU counts missed objects as 0. ms/frame: backend + centroids on this CPU, median over scenes. "
-         "oracle = the rig's exact masks: the upper bound the centroid method reaches with perfect masks.")
+         "oracle = the rig's exact masks: the upper bound the centroid method reaches with perfect masks. "
+         "From the body centre: horizontal distance of the centroid, the press point (top) and the answer's "
+         "place (`Detection.place_base`) from the object's origin, mean over found objects.")
