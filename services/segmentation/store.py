@@ -12,7 +12,7 @@ import torch
 from services.segmentation.model import UNet, UNetConfig
 
 MODELS_DIR = Path(__file__).parent / "models"
-DEFAULT_MODEL_ID = "unet-rig-v2"
+DEFAULT_MODEL_ID = "unet-rig-v3"
 WEIGHTS, CARD = "weights.pt", "card.json"
 
 

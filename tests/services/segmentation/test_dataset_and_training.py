@@ -142,6 +142,7 @@ def test_the_shipped_model_loads_and_its_card_says_how_it_was_made() -> None:
         assert key in card, key
     assert "seed" in card["train"] and card["data"]["scenes"] > 0 and card["heldout"]["objects"] > 0
     torch.manual_seed(0)
-    x = torch.rand(1, 3, 64, 64)
+    assert loaded.network.config.depth  # RGB-D: depth tells apart kinds of one colour
+    x = torch.rand(1, loaded.network.config.in_planes, 64, 64)
     with torch.no_grad():
         assert loaded.network(x).shape == (1, len(PRODUCE_CLASSES), 64, 64)

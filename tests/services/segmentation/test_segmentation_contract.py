@@ -97,7 +97,7 @@ async def test_the_shipped_model_segments_every_object_of_the_known_scene(stack:
     start_segmentation(bus, "dense", TACTEX_SEGMENTATION_MIN_SCORE="0")
     await wait_alive(node, "segmentation", timeout=30)
     found = await node.call(DETECT, DetectRequest(), timeout=30)
-    assert found.model_id == "unet-rig-v2"
+    assert found.model_id == "unet-rig-v3"
     truth = await node.call(RIG_TRUTH_MASKS, TruthMasksQuery(camera="table"))
     for k, kind in enumerate(truth.kinds):
         mask = truth.instances == k + 1
