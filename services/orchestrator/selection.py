@@ -41,12 +41,12 @@ def press_order(targets: list[Detection]) -> list[Detection]:
     """A short arm path: nearest neighbour from the first target, in the base frame's x-y plane."""
     if not targets:
         return []
-    todo, path = list(targets[1:]), [targets[0]]
-    while todo:
+    left, path = list(targets[1:]), [targets[0]]
+    while left:
         last = path[-1].centroid_base
-        nearest = min(range(len(todo)), key=lambda i: (todo[i].centroid_base.x - last.x) ** 2
-                      + (todo[i].centroid_base.y - last.y) ** 2)
-        path.append(todo.pop(nearest))  # by index: `list.remove` compares detections, masks included
+        nearest = min(range(len(left)), key=lambda i: (left[i].centroid_base.x - last.x) ** 2
+                      + (left[i].centroid_base.y - last.y) ** 2)
+        path.append(left.pop(nearest))  # by index: `list.remove` compares detections, masks included
     return path
 
 

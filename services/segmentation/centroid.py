@@ -65,9 +65,11 @@ def inner_points(mask: np.ndarray, depth: np.ndarray, camera: Pinhole,
 def centroid(mask: np.ndarray, depth: np.ndarray, camera: Pinhole, band_px: int = 5) -> Centroid | None:
     """The object's 3-D centroid in the camera frame; None when no inner pixel has a depth reading."""
     found = inner_points(mask, depth, camera, band_px)
-    if found is None:
-        return None
-    us, vs, points = found
+    return None if found is None else centroid_of(*found)
+
+
+def centroid_of(us: np.ndarray, vs: np.ndarray, points: np.ndarray) -> Centroid:
+    """The centroid of `inner_points`' output (pixel medians, coordinate-wise median of the points)."""
     return Centroid((float(np.median(us)), float(np.median(vs))), np.median(points, axis=0), len(vs))
 
 
@@ -88,7 +90,7 @@ def top(mask: np.ndarray, depth: np.ndarray, camera: Pinhole, base_T_camera: np.
     visible surface sits ~13 mm off the top towards the camera, on a slope. A press there reads hardness
     badly: in the rig a lime read 86 for 69 Shore 00 from 8 mm off the top. None when no inner pixel has depth."""
     base = _base_points(mask, depth, camera, base_T_camera, band_px)
-    return None if base is None else _top_of(base)
+    return None if base is None else top_of_points(base)
 
 
 def _base_points(mask: np.ndarray, depth: np.ndarray, camera: Pinhole, base_T_camera: np.ndarray,
@@ -97,7 +99,8 @@ def _base_points(mask: np.ndarray, depth: np.ndarray, camera: Pinhole, base_T_ca
     return None if found is None else to_base(found[2], base_T_camera)
 
 
-def _top_of(base: np.ndarray) -> np.ndarray:
+def top_of_points(base: np.ndarray) -> np.ndarray:
+    """`top` of the inner points already in the base frame (N×3)."""
     height = float(np.percentile(base[:, 2], 98))
     near = base[base[:, 2] >= height - TOP_BAND_M]
     return np.array([float(np.median(near[:, 0])), float(np.median(near[:, 1])), height])
@@ -128,9 +131,12 @@ def place(mask: np.ndarray, depth: np.ndarray, camera: Pinhole, base_T_camera: n
     benchmark's 225 held-out objects this lies 3.2 mm (mean) from the object's origin, the top 4.9 and the
     centroid 12.5. None when no inner pixel has depth."""
     base = _base_points(mask, depth, camera, base_T_camera, band_px)
-    if base is None:
-        return None
+    return None if base is None else place_of_points(base)
+
+
+def place_of_points(base: np.ndarray) -> np.ndarray:
+    """`place` of the inner points already in the base frame (N×3)."""
     middle, ratio = _extent(base[:, :2])
     if ratio < LONG_RATIO:
-        return _top_of(base)
+        return top_of_points(base)
     return np.array([float(middle[0]), float(middle[1]), float(np.median(base[:, 2]))])

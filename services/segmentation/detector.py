@@ -7,7 +7,7 @@ import numpy as np
 from schemas.base import Vector3
 from schemas.perception import Detection
 from services.segmentation.backends import SegmentationBackend
-from services.segmentation.centroid import Pinhole, centroid, place, to_base, top
+from services.segmentation.centroid import Pinhole, centroid_of, inner_points, place_of_points, to_base, top_of_points
 from services.segmentation.instances import box_xyxy
 
 
@@ -20,17 +20,18 @@ def detect(backend: SegmentationBackend, rgb: np.ndarray, depth: np.ndarray, lab
     """Detections of `labels`, best score first; `centroid_base` is None without extrinsics."""
     out = []
     for instance in backend.detect(rgb, depth, labels):
-        found = centroid(instance.mask, depth, camera, edge_band_px)
-        top_point = place_point = None
-        if found is None:  # no depth anywhere on the object: a probe cannot be aimed at it
+        inner = inner_points(instance.mask, depth, camera, edge_band_px)  # once: centroid, top and place share it
+        base_point = top_point = place_point = None
+        if inner is None:  # no depth anywhere on the object: a probe cannot be aimed at it
             vs, us = np.nonzero(instance.mask)
-            pixel, camera_point, base_point = (float(np.median(us)), float(np.median(vs))), None, None
+            pixel, camera_point = (float(np.median(us)), float(np.median(vs))), None
         else:
+            found = centroid_of(*inner)
             pixel, camera_point = found.pixel, _vector(found.camera)
-            base_point = None if base_T_camera is None else _vector(to_base(found.camera, base_T_camera))
             if base_T_camera is not None:
-                top_point = _vector(top(instance.mask, depth, camera, base_T_camera, edge_band_px))
-                place_point = _vector(place(instance.mask, depth, camera, base_T_camera, edge_band_px))
+                base = to_base(inner[2], base_T_camera)
+                base_point = _vector(to_base(found.camera, base_T_camera))
+                top_point, place_point = _vector(top_of_points(base)), _vector(place_of_points(base))
         out.append(Detection(label=instance.label, score=min(max(instance.score, 0.0), 1.0), mask=instance.mask,
                              box_xyxy=box_xyxy(instance.mask), centroid_px=pixel, centroid_camera=camera_point,
                              centroid_base=base_point, top_base=top_point, place_base=place_point))
