@@ -64,8 +64,9 @@ async def main(node: Node, settings: RigSettings | None = None) -> None:
         now = world.time
         arm.after_tick()
         moving = world.arm is not None and not world.arm.controller.done  # fast mode slows the frames then
+        travelling = moving and world.arm.tcp_speed_mps() > settings.travel_speed_mps  # ... the gel's only then
         camera_hz = settings.camera_hz_moving if moving else settings.camera_hz
-        tactile_hz = settings.tactile_hz_moving if moving else settings.tactile_hz
+        tactile_hz = settings.tactile_hz_moving if travelling else settings.tactile_hz
         if world.arm is not None:
             if due(now, last["arm"], settings.arm_hz):
                 arm_state.put(arm.state(rig.stamp("base")))

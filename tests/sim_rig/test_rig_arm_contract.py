@@ -96,6 +96,28 @@ async def test_fast_mode_renders_the_camera_slowly_while_the_arm_moves(rig: None
     assert len(after) >= 10  # 30 Hz (every 5th tick of 8 ms: 25 Hz) once the arm is still
 
 
+async def test_fast_mode_slows_the_gel_only_while_the_tool_travels(rig: None, node: Node) -> None:
+    """5 Hz (simulated) while the pad crosses the table; the full rate during a press-speed step, whose
+    settled frame the probe waits for."""
+    frames = node.subscribe(RIG_TACTILE, sensor="gelsight", capacity=1000)
+    states = node.subscribe(RIG_ARM_STATE, arm="main", capacity=1000)
+    await asyncio.wait_for(frames.recv(), 10)
+    await asyncio.wait_for(states.recv(), 10)
+    rates = {}
+    for name, z, speed in (("travel", 0.25, 0.08), ("press step", 0.24, 0.01)):
+        _drain(frames), _drain(states)
+        moved = await node.call(RIG_ARM_MOVE, RigArmMove(pose=above(0.30, 0.10, z), tool_down=True, speed_mps=speed),
+                                arm="main")
+        assert moved.completed and moved.duration_s > 0.9
+        await asyncio.sleep(0.3)
+        start = min(s.stamp.t for s in _drain(states) if s.moving)
+        window = (start + 0.3, start + 0.8)  # cruising in both moves
+        stamps = [f.stamp.t for f in _drain(frames) if window[0] < f.stamp.t < window[1]]
+        rates[name] = len(stamps) / (window[1] - window[0])
+    assert rates["travel"] <= 5.0 * 1.5
+    assert rates["press step"] >= 20.0  # 30 Hz asked, every 5th tick of 8 ms: 25 Hz
+
+
 def _drain(sub):  # noqa: ANN001, ANN202 - any subscriber, its messages
     messages = []
     while (message := sub.try_recv()) is not None:
