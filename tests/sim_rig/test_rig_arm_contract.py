@@ -105,7 +105,8 @@ async def test_fast_mode_slows_the_gel_only_while_the_tool_travels(rig: None, no
     await asyncio.wait_for(states.recv(), 10)
     rates = {}
     for name, z, speed in (("travel", 0.25, 0.08), ("press step", 0.24, 0.01)):
-        _drain(frames), _drain(states)
+        _drain(frames)
+        _drain(states)
         moved = await node.call(RIG_ARM_MOVE, RigArmMove(pose=above(0.30, 0.10, z), tool_down=True, speed_mps=speed),
                                 arm="main")
         assert moved.completed and moved.duration_s > 0.9
