@@ -17,7 +17,8 @@ app = typer.Typer(help="Hardness and MULSA datasets generated on the simulated r
 @app.command()
 def generate(
     name: Annotated[str, typer.Argument(help="hardness-pretrain, hardness-finetune, fruit-ripeness,"
-                                        " hardness-unseen-shapes, mulsa-packing or mulsa-pouring")],
+                                        " hardness-unseen-shapes, mulsa-packing, mulsa-packing-compliant"
+                                        " or mulsa-pouring")],
     out: Annotated[Path, typer.Option("--out", help="dataset folder (created; existing presses are kept)")],
     n: Annotated[int | None, typer.Option("--n", min=1, help="presses to plan (default: the full dataset)")] = None,
     workers: Annotated[int, typer.Option("--workers", min=1, help="worker processes")] = 1,

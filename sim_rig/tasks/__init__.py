@@ -14,6 +14,7 @@ registry mapping a task name to how to make an episode and its scripted expert.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -63,4 +64,16 @@ class _Registry(dict):
 
 TASKS: _Registry = _Registry()
 
-__all__ = ["TASKS", "TaskSpec"]
+
+def task_config(task: str, arm_stiffness: float = 1.0, **fields: Any) -> Any:
+    """TASK's `default_config()` with the arm's servo stiffness scaled (`SensorConfig.arm_stiffness`) and
+    FIELDS (e.g. pouring's `cup_shift_m`) replaced."""
+    config = TASKS[task].default_config()
+    unknown = sorted(set(fields) - {f.name for f in dataclasses.fields(config)})
+    if unknown:
+        raise ValueError(f"{task} has no config field {', '.join(unknown)}")
+    sensors = dataclasses.replace(config.sensors, arm_stiffness=arm_stiffness)
+    return dataclasses.replace(config, sensors=sensors, **fields)
+
+
+__all__ = ["TASKS", "TaskSpec", "task_config"]

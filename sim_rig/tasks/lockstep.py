@@ -8,7 +8,6 @@ service runs every call that touches the task on its single worker thread and re
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -19,7 +18,7 @@ import numpy as np
 
 from schemas.mulsa import TaskInfo, TaskReset
 from services.core import BadRequest
-from sim_rig.tasks import TASKS
+from sim_rig.tasks import TASKS, task_config
 from sim_rig.tasks.rig import WRIST_CAMERA, Observation, StepResult
 from sim_rig.world import CAMERA_NAME
 
@@ -59,18 +58,19 @@ def _pouring_info(task: Any) -> dict[str, float]:
 EPISODE_INFO: dict[str, Callable[[Any], dict[str, float]]] = {"packing": _packing_info, "pouring": _pouring_info}
 
 
-def _config(task: str, request: TaskReset) -> Any:
-    config = TASKS[task].default_config()
+def _config(task: str, request: TaskReset, arm_stiffness: float) -> Any:
     if request.cup_shift_m is None:
-        return config
-    if not hasattr(config, "cup_shift_m"):
-        raise BadRequest(f"{task} has no fixed cup to shift (cup_shift_m is for pouring)")
-    return dataclasses.replace(config, cup_shift_m=request.cup_shift_m)
+        return task_config(task, arm_stiffness)
+    try:
+        return task_config(task, arm_stiffness, cup_shift_m=request.cup_shift_m)
+    except ValueError:
+        raise BadRequest(f"{task} has no fixed cup to shift (cup_shift_m is for pouring)") from None
 
 
 class TaskWorld:
-    def __init__(self, task: str, max_step_m: float, max_step_rad: float) -> None:
+    def __init__(self, task: str, max_step_m: float, max_step_rad: float, arm_stiffness: float = 1.0) -> None:
         self.name = task
+        self.arm_stiffness = arm_stiffness
         self.spec = TASKS[task]
         self.max_step_m, self.max_step_rad = max_step_m, max_step_rad
         self.task: Any = None
@@ -79,7 +79,7 @@ class TaskWorld:
     # --- worker thread ---------------------------------------------------------------------------
     def reset(self, request: TaskReset) -> tuple[TaskInfo, Snapshot]:
         """Build the episode for `request`, reset it and read its first observation."""
-        config = _config(self.name, request)
+        config = _config(self.name, request, self.arm_stiffness)
         try:
             task = self.spec.make(request.variant, request.seed, config)
         except ValueError as exc:  # an unknown base, or start grams that are not a number

@@ -43,13 +43,18 @@ SIDE_GRASP = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
 
 @dataclass(frozen=True)
 class SensorConfig:
-    """Sizes of the recorded streams (H×W of every image stream; MULSA resizes to its own input)."""
+    """Sizes of the recorded streams (H×W of every image stream; MULSA resizes to its own input), the
+    control rate, the grip, and how stiff the arm's joint servos are."""
 
     image_hw: tuple[int, int] = (96, 128)
     tactile_hw: tuple[int, int] = (96, 128)
     gap_grid: tuple[int, int] = (24, 32)  # ray grid over the pad; the gel smooths over ~1.5 mm anyway
     control_hz: float = 10.0
     grip_force_n: float = 20.0
+    # Scale on the arm's joint servo gains (damping ratio kept). 1: the stiff position servo, ~20 N per mm
+    # pushed past a contact, so a reaction one step late passes the arm service's 30 N limit; 0.3: ~6 N/mm,
+    # nearer a Franka under Cartesian impedance control (benchmarks.mulsa_tasks, "peak wrist force").
+    arm_stiffness: float = 1.0
 
 
 @dataclass
@@ -150,6 +155,16 @@ class Microphone:
         return self.synth.read(round(seconds * AUDIO_RATE))
 
 
+def soften_servos(model: mujoco.MjModel, actuators: np.ndarray, scale: float) -> None:
+    """Scale the stiffness kp of position ACTUATORS by SCALE and their damping kv by √SCALE, which keeps
+    each servo's damping ratio (MuJoCo's position actuator: force = kp·(ctrl − q) − kv·q̇)."""
+    if scale <= 0:
+        raise ValueError(f"arm stiffness scale must be positive, got {scale}")
+    model.actuator_gainprm[actuators, 0] *= scale
+    model.actuator_biasprm[actuators, 1] *= scale
+    model.actuator_biasprm[actuators, 2] *= math.sqrt(scale)
+
+
 class MulsaRig:
     """Model, data and sensors of one episode. Not thread-safe; one per process."""
 
@@ -171,6 +186,7 @@ class MulsaRig:
         self.held = m.body(held_body).id
         self._arm_bodies = frozenset(i for i in range(m.nbody) if m.body(i).name.startswith(ARM_PREFIX))
         self._held_free = m.body_jntadr[self.held]
+        soften_servos(m, self._act, sensors.arm_stiffness)
         self.substeps = max(1, round(1.0 / sensors.control_hz / m.opt.timestep))
         self.dt = self.substeps * m.opt.timestep
         self.seed = seed

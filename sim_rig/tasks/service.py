@@ -35,7 +35,8 @@ class TaskRig:
 
     def __init__(self, node: Node, settings: TaskRigSettings) -> None:
         self.settings = settings
-        self.world = TaskWorld(settings.task, settings.max_step_m, math.radians(settings.max_step_deg))
+        self.world = TaskWorld(settings.task, settings.max_step_m, math.radians(settings.max_step_deg),
+                               settings.arm_stiffness)
         self.streams = Streams(node, settings, settings.task)
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="task-rig")  # MuJoCo/GL thread
         self._lock = asyncio.Lock()

@@ -30,3 +30,5 @@ class TaskRigSettings(BaseSettings):
     max_step_m: float = Field(0.005, gt=0, description="a move target further than this from both the commanded "
                                                        "and the measured TCP is refused")
     max_step_deg: float = Field(3.0, gt=0, description="the same for the rotation")
+    arm_stiffness: float = Field(1.0, gt=0, le=1.0, description="scale on the arm's servo stiffness "
+                                 "(SensorConfig.arm_stiffness): run a policy on the rig its demonstrations had")

@@ -27,6 +27,7 @@ class DatasetSpec:
     description: str
     default_episodes: int
     notes: str = ""  # how the simulation departs from the real rig
+    arm_stiffness: float = 1.0  # scale on the arm's servo stiffness (sim_rig.tasks.rig.SensorConfig)
 
 
 DATASETS: dict[str, DatasetSpec] = {
@@ -34,6 +35,11 @@ DATASETS: dict[str, DatasetSpec] = {
                                  " four bases (hard slanted, soft slanted, back flat, left flat), cycled", 100,
                                  "peg 40×60 mm PLA; pocket 48×48×35 mm, every bump leaves 2 mm; sponge is a compliant"
                                  " MuJoCo contact with the sponge acoustic material (sim_rig/tasks/packing/bases.py)"),
+    "mulsa-packing-compliant": DatasetSpec(
+        "mulsa-packing-compliant", "packing", "MULSA dense packing as mulsa-packing, on an arm whose joint servos"
+        " are 0.3 as stiff (~6 N per mm pushed past a contact instead of ~20): a policy one step late on the"
+        " hard slope stays under the arm's force limit", 100,
+        "as mulsa-packing; arm servo kp × 0.3, damping ratio kept (sim_rig/tasks/rig.py, soften_servos)", 0.3),
     "mulsa-pouring": DatasetSpec("mulsa-pouring", "pouring", "MULSA pouring: scripted-expert pours of 40 g from a"
                                  " held 150 ml cup starting at 60 g or 100 g into a 250 ml cup on the scale", 40,
                                  "beads are a granular discharge model, not MuJoCo bodies; 2 mm / 10 mg beads instead"
@@ -60,13 +66,15 @@ def get(name: str) -> DatasetSpec:
         raise KeyError(f"unknown MULSA dataset {name!r}; known: {sorted(DATASETS)}") from None
 
 
-def _record_one(job: tuple[dict, str]) -> float:
+def _record_one(job: tuple[dict, str, float]) -> float:
     """Record and write one episode (in a worker: only plain values cross processes)."""
     from services.mulsa.datasets.record import record_episode
+    from sim_rig.tasks import task_config
 
-    plan_dict, out = job
+    plan_dict, out, arm_stiffness = job
     t0 = time.perf_counter()
-    write_episode(Path(out), record_episode(EpisodePlan(**plan_dict)))
+    episode = EpisodePlan(**plan_dict)
+    write_episode(Path(out), record_episode(episode, task_config(episode.task, arm_stiffness)))
     return time.perf_counter() - t0
 
 
@@ -83,7 +91,7 @@ def generate(name: str, out: Path | str, episodes: int | None = None, workers: i
     if count < 1:
         raise ValueError("episodes must be at least 1")
     plans = plan(spec.task, task.variants, count, seed)
-    todo = [(p.as_dict(), str(out)) for p in plans if not is_written(out, p.index)]
+    todo = [(p.as_dict(), str(out), spec.arm_stiffness) for p in plans if not is_written(out, p.index)]
     t0 = time.perf_counter()
     bar = Progress(len(todo), name) if progress and todo else None
     durations: list[float] = []
@@ -126,6 +134,7 @@ def _card(spec: DatasetSpec, metas: list[dict], seed: int, count: int, command: 
         "name": spec.name,
         "description": spec.description,
         "simulation_notes": spec.notes,
+        "rig": {"arm_stiffness": spec.arm_stiffness},
         "created_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
         "command": command,
         "versions": {"python": platform.python_version(), "numpy": np.__version__, "mujoco": mujoco.__version__,

@@ -6,7 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sim_rig.tasks import TASKS
+from services.arm.settings import ArmSettings
+from services.mulsa.actions import packing_label
+from sim_rig.tasks import TASKS, task_config
 from sim_rig.tasks.packing import BASE_KINDS, PackingExpert, PackingTask
 from sim_rig.tasks.packing.task import GRIP_BELOW_TOP_M, PEG_HALF_HEIGHT_M
 from sim_rig.tasks.rig import tool_down_pose
@@ -81,3 +83,49 @@ def test_registry_lists_both_tasks() -> None:
 def test_bad_base_is_refused() -> None:
     with pytest.raises(ValueError, match="unknown base"):
         PackingTask("round_bump")
+
+
+def test_softened_servos_scale_stiffness_and_keep_the_damping_ratio() -> None:
+    stiff, soft = PackingTask("left_flat", 0), PackingTask("left_flat", 0, task_config("packing", 0.3))
+    try:
+        act = soft.rig._act
+        kp, kv = stiff.rig.model.actuator_gainprm[act, 0], -stiff.rig.model.actuator_biasprm[act, 2]
+        np.testing.assert_allclose(soft.rig.model.actuator_gainprm[act, 0], 0.3 * kp)
+        np.testing.assert_allclose(-soft.rig.model.actuator_biasprm[act, 1], 0.3 * kp)
+        np.testing.assert_allclose(-soft.rig.model.actuator_biasprm[act, 2], np.sqrt(0.3) * kv)
+        gripper = soft.rig._gripper  # the grip keeps its 20 N
+        assert soft.rig.model.actuator_gainprm[gripper, 0] == stiff.rig.model.actuator_gainprm[gripper, 0]
+    finally:
+        stiff.close()
+        soft.close()
+    with pytest.raises(ValueError, match="no config field"):
+        task_config("packing", 0.3, cup_shift_m=0.005)
+    assert task_config("pouring", 0.5, cup_shift_m=0.005).sensors.arm_stiffness == 0.5
+
+
+def _late_peak_force(stiffness: float, late_steps: int = 1) -> tuple[bool, float]:
+    """Expert on the hard slope that keeps pushing down LATE_STEPS after the touch: success, peak wrist force."""
+    task = PackingTask("hard_slanted", 0, task_config("packing", stiffness))
+    task.reset()
+    expert = PackingExpert(task)
+    peak, late = 0.0, late_steps
+    try:
+        while True:
+            action = expert.act()
+            if expert.touched and late > 0:
+                action, late = packing_label(1, 1, 0), late - 1  # push on down
+            result = task.step(action)
+            peak = max(peak, float(np.linalg.norm(task.rig.held_wrench()[0])))
+            if result.done:
+                return bool(result.success), peak
+    finally:
+        task.close()
+
+
+@pytest.mark.slow
+def test_a_compliant_arm_leaves_a_late_reaction_under_the_force_limit() -> None:
+    limit = ArmSettings().max_force_n
+    stiff_ok, stiff_peak = _late_peak_force(1.0)
+    soft_ok, soft_peak = _late_peak_force(0.3)
+    assert stiff_ok and soft_ok
+    assert stiff_peak > limit > 1.5 * soft_peak  # measured 34.4 N and 16.8 N

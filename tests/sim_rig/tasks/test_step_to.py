@@ -76,3 +76,18 @@ def test_lockstep_guard_refuses_a_jump_and_does_not_step() -> None:
         assert snap.step == 1 and snap.time_s > 0
     finally:
         world.close()
+
+
+def test_task_world_builds_its_episodes_on_the_configured_arm() -> None:
+    world = TaskWorld("pouring", 0.005, math.radians(3), arm_stiffness=0.3)
+    try:
+        world.reset(TaskReset(variant="60", seed=0, cup_shift_m=0.005))
+        assert world.task.config.sensors.arm_stiffness == 0.3 and world.task.config.cup_shift_m == 0.005
+    finally:
+        world.close()
+    packing = TaskWorld("packing", 0.005, math.radians(3))
+    try:
+        with pytest.raises(BadRequest, match="no fixed cup"):
+            packing.reset(TaskReset(variant="left_flat", seed=0, cup_shift_m=0.005))
+    finally:
+        packing.close()
