@@ -77,6 +77,10 @@ def evaluate(
     timeout: Annotated[float, typer.Option("--timeout", help="wall seconds per episode")] = 600.0,
     workdir: Annotated[Path, typer.Option("--workdir", help="stack folders and per-episode records")]
     = Path("var/eval/mulsa"),
+    prior_correction: Annotated[float, typer.Option("--prior-correction", min=0.0, max=2.0,
+                                                    help="weight of the training prior added to the logits "
+                                                         "(1 undoes class-balanced sampling; its own table row)")]
+    = 0.0,
 ) -> None:
     """Run each policy closed loop through the services (task rig, sensors, arm, mulsa) and write
     docs/results/mulsa_<task>.md, mulsa.json and attention plots."""
@@ -88,7 +92,8 @@ def evaluate(
         raise typer.BadParameter(f"--task must be packing or pouring, got {task!r}")
     chosen = tuple(variants) if variants else evaluation.default_variants(task)
     for model_dir in model_dirs:
-        runs = asyncio.run(evaluation.evaluate_model(model_dir, task, chosen, episodes, workdir, max_steps, timeout))
+        runs = asyncio.run(evaluation.evaluate_model(model_dir, task, chosen, episodes, workdir, max_steps, timeout,
+                                                           prior_correction=prior_correction))
         name = runs[0].model if runs else model_dir.name
         figures = evaluation.write_report(task, name, runs, workdir / "episodes")
         print(json.dumps({"model": name, **{k: v for k, v in figures.items() if k != "attention_mean"}}))

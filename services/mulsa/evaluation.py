@@ -35,6 +35,7 @@ from services.core import Node, ServiceError
 from services.core import reports as results
 from services.core.stack import local_stack
 from services.mulsa.policy.checkpoints import load_card
+from services.mulsa.policy.prior import logit_bias
 from services.mulsa.settings import MulsaSettings
 
 log = logging.getLogger(__name__)
@@ -154,13 +155,33 @@ class Harness:
                              [round(d.inference_ms, 2) for d in decisions])
 
 
+def arm_stiffness(card: dict[str, Any]) -> float:
+    """The arm servo stiffness of the rig the policy's demonstrations were recorded on (dataset card's `rig`;
+    datasets from before it was recorded had the stiff arm, 1)."""
+    return float(((card.get("dataset_card") or {}).get("rig") or {}).get("arm_stiffness", 1.0))
+
+
+def row_name(card: dict[str, Any], prior_correction: float = 0.0) -> str:
+    """The table row of a policy: its model name, `-<profile>` off the CPU default, `-arm<s>` when its
+    demonstrations had a softer arm, `-prior<w>` when its decisions add the training prior
+    (`services.mulsa.policy.prior`)."""
+    name = card["model"] if card.get("profile") == "cpu" else f"{card['model']}-{card['profile']}"
+    if (stiffness := arm_stiffness(card)) != 1.0:
+        name += f"-arm{stiffness:g}"
+    return name if prior_correction == 0 else f"{name}-prior{prior_correction:g}"
+
+
 async def evaluate_model(model_dir: Path, task: str, variants: tuple[str, ...], episodes: int, workdir: Path,
-                         max_steps: int, timeout_s: float, progress: bool = True) -> list[EpisodeResult]:
+                         max_steps: int, timeout_s: float, progress: bool = True,
+                         prior_correction: float = 0.0) -> list[EpisodeResult]:
     card = load_card(model_dir)
     if card["task"] != task:
         raise ValueError(f"{model_dir} holds a {card['task']} policy, not {task}")
-    name = card["model"] if card.get("profile") == "cpu" else f"{card['model']}-{card['profile']}"
+    name = row_name(card, prior_correction)
+    logit_bias(card, prior_correction)  # a card without class counts fails here, not in the stack's policy
     env = {**ARM_ENV, "TACTEX_TASK_RIG_TASK": task, "TACTEX_MULSA_MODEL_DIR": str(model_dir.resolve()),
+           "TACTEX_MULSA_PRIOR_CORRECTION": str(prior_correction),
+           "TACTEX_TASK_RIG_ARM_STIFFNESS": str(arm_stiffness(card)),  # the rig the demonstrations had
            "TACTEX_SENSORS_MIC": ("gripper", "base")[card["config"].get("mic", 1)],
            "TACTEX_SENSORS_CAMERA_BACKEND": "sim", "TACTEX_SENSORS_AUDIO_BACKEND": "sim"}
     if "wrist" in card["config"].get("modalities", ()):  # the policy reads the wrist view beside the table's
@@ -193,6 +214,8 @@ def summary(results_: list[EpisodeResult], task: str) -> dict[str, Any]:
         errors = {v: [abs(r.pour_error_g) for r in rs if r.pour_error_g is not None] for v, rs in by_variant.items()}
         out["pour_error_g"] = {v: round(statistics.mean(e), 3) if e else None for v, e in errors.items()}
         out["pour_error_std_g"] = {v: round(statistics.pstdev(e), 3) if e else None for v, e in errors.items()}
+        signed = {v: [r.pour_error_g for r in rs if r.pour_error_g is not None] for v, rs in by_variant.items()}
+        out["pour_signed_error_g"] = {v: round(statistics.mean(e), 3) if e else None for v, e in signed.items()}
     ms = [m for r in results_ for m in r.inference_ms]
     out["inference_ms_median"] = round(float(np.median(ms)), 2) if ms else None
     out["wall_s_per_episode"] = round(statistics.mean(r.wall_s for r in results_), 2) if results_ else None

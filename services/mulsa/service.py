@@ -27,6 +27,7 @@ from services.core import BadRequest, Conflict, Node, ServiceError
 from services.mulsa.history import EpisodeHistory
 from services.mulsa.policy.checkpoints import load_checkpoint
 from services.mulsa.policy.predict import Decision, decide
+from services.mulsa.policy.prior import logit_bias
 from services.mulsa.settings import MulsaSettings
 from services.mulsa.streams import SensorStreams
 
@@ -52,6 +53,7 @@ class EpisodeRunner:
         self.model, card = load_checkpoint(settings.model_dir)
         self.config = self.model.config
         self.model_id = f"{card['model']}-{card['task']}-{card['profile']}-{card['weights_sha256'][:8]}"
+        self.logit_bias = logit_bias(card, settings.prior_correction)
         self.streams = SensorStreams(node, settings, wants_wrist="wrist" in self.config.modalities,
                                      wants_torques="torques" in self.config.modalities)
         self.status = PolicyStatus(state="idle", model_id=self.model_id, task=self.config.task)
@@ -99,7 +101,7 @@ class EpisodeRunner:
                 observation = await self.streams.next_tick(last_t)
                 history.add(observation.tick, observation.audio)
                 started = time.perf_counter()
-                decision: Decision = await asyncio.to_thread(decide, self.model, history.sample())
+                decision: Decision = await asyncio.to_thread(decide, self.model, history.sample(), self.logit_bias)
                 self._steps_pub.put(PolicyStep(
                     stamp=Stamp(t=observation.t, frame_id="policy"), episode=request.episode, step=step,
                     label=decision.label, delta=list(decision.delta), probabilities=list(decision.probabilities),
@@ -127,7 +129,8 @@ async def main(node: Node, settings: MulsaSettings | None = None) -> None:
                       "steps": runner.status.steps}
 
     node.set_health_check(health)
-    log.info("mulsa up", extra={"model_id": runner.model_id, "task": runner.config.task})
+    log.info("mulsa up", extra={"model_id": runner.model_id, "task": runner.config.task,
+                                "prior_correction": settings.prior_correction})
 
     async def watch_estops() -> None:
         async for estop in node.subscribe(ARM_ESTOP, arm=settings.arm):

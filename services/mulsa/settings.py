@@ -28,3 +28,7 @@ class MulsaSettings(BaseSettings):
     observation_timeout_s: float = Field(20.0, gt=0, description="wall seconds a tick waits for its observation")
     arm_timeout_s: float = Field(20.0, gt=0, description="wall seconds one delta step may take")
     threads: int = Field(1, ge=1, description="torch threads for inference")
+    prior_correction: float = Field(0.0, ge=0.0, le=2.0,
+                                    description="weight of the training prior added to the logits (1: undo the "
+                                                "class-balanced sampling; 0: the original recipe), "
+                                                "services/mulsa/policy/prior.py")

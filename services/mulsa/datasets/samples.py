@@ -24,7 +24,7 @@ import numpy as np
 
 from services.mulsa.datasets.index import read_episodes
 from services.mulsa.datasets.layout import STREAMS
-from services.mulsa.datasets.storage import read_frames, read_table
+from services.mulsa.datasets.storage import read_episode_table, read_frames, read_table
 from services.mulsa.policy.audio import RECORD_RATE, SAMPLE_RATE, to_policy_rate
 
 HISTORY = 6
@@ -83,3 +83,13 @@ def iter_samples(root: Path | str, split: str = "train") -> Iterator[dict[str, n
                 "pose": table["pose"][t].astype(np.float32),
                 "action": int(table["action"][t]),
             }
+
+
+def split_actions(root: Path | str, split: str = "train") -> np.ndarray:
+    """The action labels of every step of SPLIT, in `iter_samples` order, without decoding any frame."""
+    if split not in SPLITS:
+        raise ValueError(f"split must be one of {SPLITS}, got {split!r}")
+    root = Path(root)
+    labels = [read_episode_table(root, meta["index"]).column("action").to_numpy()
+              for meta in read_episodes(root) if split == "all" or meta["split"] == split]
+    return np.concatenate(labels).astype(np.int64) if labels else np.zeros(0, np.int64)

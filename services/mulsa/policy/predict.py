@@ -23,11 +23,15 @@ class Decision:
 
 
 @torch.no_grad()
-def decide(model: MulsaPolicy, sample: dict[str, Any]) -> Decision:
-    """Evaluation-mode inference on one control step (centre crop, no jitter)."""
+def decide(model: MulsaPolicy, sample: dict[str, Any], logit_bias: torch.Tensor | None = None) -> Decision:
+    """Evaluation-mode inference on one control step (centre crop, no jitter). LOGIT_BIAS
+    (`services.mulsa.policy.prior.logit_bias`) is added to the logits before the softmax and the argmax."""
     model.eval()
     out = model(observation(sample, model.config))
-    probabilities = torch.softmax(out.logits[0].float(), dim=0)
+    logits = out.logits[0].float()
+    if logit_bias is not None:
+        logits = logits + logit_bias
+    probabilities = torch.softmax(logits, dim=0)
     label = int(probabilities.argmax())
     shares = None
     if out.attention is not None:

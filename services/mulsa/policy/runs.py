@@ -57,5 +57,6 @@ def train_run(task: str, model: str, read: SampleReader, out: Path, *, profile: 
                "val_samples": len(val_set), "train_seconds": round(result.seconds, 1), "history": result.history}
     save_checkpoint(out, result.model, seed=settings.seed, command=command, metrics=metrics,
                     extra={"train_settings": asdict(settings), "data": str(data) if data else None,
+                           "class_counts": train_set.class_counts().tolist(),  # the prior `policy.prior` undoes
                            "dataset_card": _dataset_card(data)})
     return metrics

@@ -29,6 +29,17 @@ def test_pouring_summary_is_mean_and_std_of_the_absolute_error() -> None:
                                  "pouring")
     assert figures["pour_error_g"] == {"60": 1.0, "110": 3.0}
     assert figures["pour_error_std_g"]["60"] == pytest.approx(0.5)
+    assert figures["pour_signed_error_g"] == {"60": -0.5, "110": 3.0}  # the bias: short (−) or over (+)
+
+
+def test_row_names_tell_the_profile_and_the_prior_correction_apart() -> None:
+    assert evaluation.row_name({"model": "mulsa", "profile": "cpu"}) == "mulsa"
+    assert evaluation.row_name({"model": "mulsa", "profile": "paper"}) == "mulsa-paper"
+    assert evaluation.row_name({"model": "lstm", "profile": "cpu"}, 1.0) == "lstm-prior1"
+    assert evaluation.row_name({"model": "mulsa", "profile": "cpu"}, 0.5) == "mulsa-prior0.5"
+    compliant = {"model": "mulsa", "profile": "cpu", "dataset_card": {"rig": {"arm_stiffness": 0.3}}}
+    assert evaluation.arm_stiffness(compliant) == 0.3 and evaluation.arm_stiffness({"model": "v"}) == 1.0
+    assert evaluation.row_name(compliant, 1.0) == "mulsa-arm0.3-prior1"
 
 
 def test_results_of_several_models_accumulate(tmp_path) -> None:  # noqa: ANN001

@@ -18,7 +18,7 @@ from services.mulsa.datasets.index import read_tasks, write_index
 from services.mulsa.datasets.info import dataset_info
 from services.mulsa.datasets.layout import STREAMS, audio_path, data_path, image_dir
 from services.mulsa.datasets.record import EpisodeRecord
-from services.mulsa.datasets.samples import history_indices, recent_audio
+from services.mulsa.datasets.samples import history_indices, recent_audio, split_actions
 from services.mulsa.datasets.storage import is_written, remove_partial, write_episode
 
 H, W = 24, 32
@@ -142,6 +142,15 @@ def test_samples_follow_the_contract(tmp_path) -> None:
     # 3 s window ending at step 3's end (0.4 s in): all but the last 0.4 s is padding
     assert not early["audio"][:, : 48000 - 6400].any()
     assert np.abs(early["audio"][:, -6400:]).mean() > 0.01
+
+
+def test_split_actions_are_the_samples_labels_without_the_frames(tmp_path) -> None:
+    _dataset(tmp_path, lengths=(12, 40, 9))
+    for split in ("train", "val", "all"):
+        expected = [s["action"] for s in iter_samples(tmp_path, split)]
+        assert split_actions(tmp_path, split).tolist() == expected
+    with pytest.raises(ValueError, match="split must be one of"):
+        split_actions(tmp_path, "test")
 
 
 def test_recent_audio_window_and_history_indices() -> None:

@@ -9,12 +9,14 @@ import pytest
 from typer.testing import CliRunner
 
 from services.cli.main import app
+from services.mulsa.datasets import read_episodes, read_table
 from services.mulsa.datasets.episodes import plan
 from services.mulsa.datasets.index import write_index
 from services.mulsa.datasets.layout import STREAMS
 from services.mulsa.datasets.record import EpisodeRecord
 from services.mulsa.datasets.storage import write_episode
 from services.mulsa.policy.checkpoints import load_checkpoint
+from services.mulsa.policy.prior import class_counts
 
 
 def _tiny_dataset(root, steps=(6, 5)) -> None:
@@ -47,6 +49,12 @@ def test_train_mulsa_writes_a_loadable_checkpoint(tmp_path) -> None:
     assert (card["model"], card["task"], card["profile"]) == ("concat", "pouring", "cpu")
     assert card["command"].startswith("tactex train mulsa")
     assert model.config.num_actions == 9
+    train_labels = [a for e in read_episodes(tmp_path / "data") if e["split"] == "train"
+                    for a in read_table(tmp_path / "data", e["index"])["action"]]
+    assert card["class_counts"] == np.bincount(train_labels, minlength=9).tolist()
+    # cards from before the counts were recorded: counted from the training split of the card's dataset
+    older = {k: v for k, v in card.items() if k != "class_counts"}
+    assert class_counts(older).tolist() == card["class_counts"]
 
 
 def test_missing_data_and_unknown_models_are_refused(tmp_path) -> None:
