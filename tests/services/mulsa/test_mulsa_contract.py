@@ -7,6 +7,7 @@ and saved here with the real checkpoint code, so the service loads it exactly as
 from __future__ import annotations
 
 import asyncio
+import json
 from pathlib import Path
 
 import pytest
@@ -128,3 +129,31 @@ async def test_a_wrist_view_policy_gets_the_wrist_camera_through_the_sensors_ser
     assert all(set(d.attention) == {"table", "wrist"} for d in decisions)
     with pytest.raises(ServiceUnavailable, match="no service answers"):  # streamed only: no depth queries
         await node.call(DEPTH_FILTERED, DepthFilterRequest(camera="wrist"), camera="wrist", timeout=0.5)
+
+
+async def test_the_prior_correction_reaches_every_decision(bus: Bus, node: Node, tmp_path: Path) -> None:
+    """With `TACTEX_MULSA_PRIOR_CORRECTION` the service adds w·log p(y) of the card's class counts to the
+    logits: a prior that all but rules out every class but one decides each step, whatever the untrained
+    logits say, and the published probabilities are the corrected ones."""
+    model_dir = tiny_policy(tmp_path / "policy")
+    card_path = model_dir / "card.json"
+    card = json.loads(card_path.read_text())
+    card["class_counts"] = [10**9 if label == 13 else 1 for label in range(27)]  # 13: stay on every axis
+    card_path.write_text(json.dumps(card))
+    bus.spawn("-m", "sim_rig.tasks", env={"TACTEX_TASK_RIG_TASK": "packing"})
+    await wait_alive(node, "task_rig", timeout=60)
+    bus.spawn("-m", "services.sensors", env={"TACTEX_SENSORS_MIC": "base"})
+    bus.spawn("-m", "services.arm", env=ARM_ENV)
+    bus.spawn("-m", "services.mulsa", env={"TACTEX_MULSA_MODEL_DIR": str(model_dir),
+                                           "TACTEX_MULSA_PRIOR_CORRECTION": "1"})
+    await wait_alive(node, "arm", timeout=60)
+    await wait_alive(node, "mulsa", timeout=90)
+    harness = Harness(node)
+    await harness.settle()
+    await harness.reset(TaskReset(variant="hard_slanted", seed=2))
+    await node.call(MULSA_START, PolicyStart(episode="prior", task="packing", max_steps=3))
+    ended = await status_where(harness.statuses, lambda s: s.episode == "prior" and s.state != "running")
+    assert (ended.state, ended.steps) == ("stopped", 3)
+    decisions = [await asyncio.wait_for(harness.steps.recv(), 5) for _ in range(3)]
+    assert [d.label for d in decisions] == [13, 13, 13]
+    assert all(d.probabilities[13] > 0.99 and d.delta == [0.0, 0.0, 0.0] for d in decisions)
