@@ -21,8 +21,11 @@ from typing import Any
 
 import numpy as np
 
+from schemas.arm import ArmState
 from schemas.mulsa import PolicyStart, PolicyStatus, PolicyStep, PolicyStop, TaskInfo, TaskReset, TaskState
+from schemas.sensors import RgbdFrame
 from schemas.topics import (
+    ARM_STATE,
     CAMERA_RGBD,
     MULSA_START,
     MULSA_STATUS,
@@ -84,9 +87,10 @@ class Harness:
 
     SETTLE_S = 0.5
 
-    def __init__(self, node: Node, camera: str = "table") -> None:
+    def __init__(self, node: Node, camera: str = "table", arm: str = "main") -> None:
         self.node = node
         self.frames = node.subscribe(CAMERA_RGBD, camera=camera)
+        self.arm_states = node.subscribe(ARM_STATE, capacity=256, arm=arm)
         self.states = node.subscribe(RIG_TASK_STATE, capacity=4096)
         self.steps = node.subscribe(MULSA_STEP, capacity=4096)
         self.statuses = node.subscribe(MULSA_STATUS, capacity=256)
@@ -95,24 +99,34 @@ class Harness:
         await asyncio.sleep(self.SETTLE_S)
 
     def drain(self) -> None:
-        for sub in (self.frames, self.states, self.steps, self.statuses):
+        for sub in (self.frames, self.arm_states, self.states, self.steps, self.statuses):
             while sub.try_recv() is not None:
                 pass
 
     async def reset(self, reset: TaskReset, tries: int = 3, wait_s: float = 10.0) -> TaskInfo:
-        """Reset the task rig and wait until its first observation is out on the canonical camera topic:
-        the lockstep rig sends nothing more until the arm moves, so a policy started before that frame
-        arrived would begin from the previous episode's last one. A reset is repeatable (same variant and
-        seed, same episode), so a frame lost on the way is made good by resetting again."""
+        """Reset the task rig and wait until its first observation is out on the canonical camera topic
+        and the arm service holds the episode's first arm state: the lockstep rig sends nothing more
+        until the arm moves, so a policy started before that frame arrived would begin from the previous
+        episode's last one, and a first delta step taken from the previous episode's TCP lands centimetres
+        off (the rig refuses it). A reset is repeatable (same variant and seed, same episode), so a message
+        lost on the way is made good by resetting again."""
         for _ in range(tries):
             self.drain()
             info = await self.node.call(RIG_TASK_RESET, reset)
             try:
-                await asyncio.wait_for(self.frames.recv(), wait_s)
+                frame: RgbdFrame = await asyncio.wait_for(self.frames.recv(), wait_s)
+                await asyncio.wait_for(self._arm_state_at(frame.stamp.t), wait_s)
                 return info
             except TimeoutError:
                 continue
-        raise TimeoutError(f"no camera frame after {tries} resets of the task rig")
+        raise TimeoutError(f"no camera frame and arm state after {tries} resets of the task rig")
+
+    async def _arm_state_at(self, t: float) -> ArmState:
+        """The arm service's state stamped T (the rig re-sends its last state while idle, so it comes)."""
+        while True:
+            state: ArmState = await self.arm_states.recv()
+            if abs(state.stamp.t - t) < 1e-6:
+                return state
 
     async def episode(self, model: str, task: str, variant: str, seed: int, max_steps: int,
                       shift_m: float | None, timeout_s: float) -> EpisodeResult:
