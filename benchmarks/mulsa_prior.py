@@ -24,20 +24,23 @@ import torch
 
 from services.arm.settings import ArmSettings
 from services.core import reports as results
+from services.mulsa.evaluation import arm_stiffness
 from services.mulsa.history import EpisodeHistory, Tick
 from services.mulsa.policy.checkpoints import load_checkpoint
 from services.mulsa.policy.model import MulsaPolicy
 from services.mulsa.policy.predict import decide
 from services.mulsa.policy.prior import logit_bias
-from sim_rig.tasks import TASKS
+from sim_rig.tasks import TASKS, task_config
 
 SEED_BASE = 200_000
 
 
-def episode(model: MulsaPolicy, bias: torch.Tensor | None, variant: str, seed: int, limit_n: float) -> dict[str, Any]:
-    """One closed-loop episode in process; packing fails when the held peg's wrench passes LIMIT_N."""
+def episode(model: MulsaPolicy, bias: torch.Tensor | None, variant: str, seed: int, limit_n: float,
+            arm_stiffness: float = 1.0) -> dict[str, Any]:
+    """One closed-loop episode in process, on the arm the policy's demonstrations had; packing fails when
+    the held peg's wrench passes LIMIT_N."""
     task_name = model.config.task
-    task = TASKS[task_name].make(variant, seed)
+    task = TASKS[task_name].make(variant, seed, task_config(task_name, arm_stiffness))
     obs = task.reset()
     history = EpisodeHistory(task_name, mic=model.config.mic)
     result, aborted, steps = None, False, 0
@@ -76,10 +79,11 @@ def main() -> int:
     runs: dict[str, list[dict[str, Any]]] = {}
     for weight in weights:
         bias = logit_bias(card, weight)
-        runs[f"{weight:g}"] = [episode(model, bias, v, SEED_BASE + i, limit)
+        runs[f"{weight:g}"] = [episode(model, bias, v, SEED_BASE + i, limit, arm_stiffness(card))
                                for v in variants for i in range(args.episodes)]
         print(f"weight {weight:g}: {runs[f'{weight:g}']}", flush=True)
     figures: dict[str, Any] = {"model": card["model"], "task": task, "model_dir": str(args.model_dir),
+                               "arm_stiffness": arm_stiffness(card),
                                "episodes_per_variant": args.episodes, "per_weight": {}}
     if task == "pouring":
         rows = [("prior weight", *(f"{v} g: signed / abs error (g)" for v in variants), "success (|error| ≤ 1 g)")]
