@@ -81,6 +81,9 @@ def evaluate(
                                                     help="weight of the training prior added to the logits "
                                                          "(1 undoes class-balanced sampling; its own table row)")]
     = 0.0,
+    row: Annotated[str | None, typer.Option("--row", help="table row name (default: the model's name, with "
+                                                          "-<profile>, -arm<s>, -prior<w> where they apply)")]
+    = None,
 ) -> None:
     """Run each policy closed loop through the services (task rig, sensors, arm, mulsa) and write
     docs/results/mulsa_<task>.md, mulsa.json and attention plots."""
@@ -91,9 +94,11 @@ def evaluate(
     if task not in ("packing", "pouring"):
         raise typer.BadParameter(f"--task must be packing or pouring, got {task!r}")
     chosen = tuple(variants) if variants else evaluation.default_variants(task)
+    if row is not None and len(model_dirs) > 1:
+        raise typer.BadParameter("--row names one row: give one --model-dir with it")
     for model_dir in model_dirs:
         runs = asyncio.run(evaluation.evaluate_model(model_dir, task, chosen, episodes, workdir, max_steps, timeout,
-                                                           prior_correction=prior_correction))
+                                                           prior_correction=prior_correction, row=row))
         name = runs[0].model if runs else model_dir.name
         figures = evaluation.write_report(task, name, runs, workdir / "episodes")
         print(json.dumps({"model": name, **{k: v for k, v in figures.items() if k != "attention_mean"}}))

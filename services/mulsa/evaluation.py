@@ -13,6 +13,7 @@ from __future__ import annotations
 import asyncio
 import json
 import logging
+import re
 import statistics
 import time
 from dataclasses import asdict, dataclass, field
@@ -51,6 +52,7 @@ STACK_SERVICES = ["task_rig", "sensors", "arm", "mulsa"]
 # grasp that pours about tool −z (sim_rig/tasks/README.md).
 ARM_ENV = {"TACTEX_ARM_WORKSPACE_HI": "[0.7, 0.1, 0.45]", "TACTEX_ARM_POUR_AXIS": "[0.0, 0.0, -1.0]"}
 RESULTS_JSON = "mulsa.json"
+ROW_NAME = re.compile(r"[A-Za-z0-9_.-]+")  # it names episodes and folders too
 
 
 @dataclass
@@ -187,11 +189,14 @@ def row_name(card: dict[str, Any], prior_correction: float = 0.0) -> str:
 
 async def evaluate_model(model_dir: Path, task: str, variants: tuple[str, ...], episodes: int, workdir: Path,
                          max_steps: int, timeout_s: float, progress: bool = True,
-                         prior_correction: float = 0.0) -> list[EpisodeResult]:
+                         prior_correction: float = 0.0, row: str | None = None) -> list[EpisodeResult]:
+    """ROW names the table row (default `row_name`): two checkpoints of one model need two names."""
     card = load_card(model_dir)
     if card["task"] != task:
         raise ValueError(f"{model_dir} holds a {card['task']} policy, not {task}")
-    name = row_name(card, prior_correction)
+    name = row or row_name(card, prior_correction)
+    if not ROW_NAME.fullmatch(name):
+        raise ValueError(f"row name {name!r} must be letters, digits, '.', '_' or '-'")
     logit_bias(card, prior_correction)  # a card without class counts fails here, not in the stack's policy
     env = {**ARM_ENV, "TACTEX_TASK_RIG_TASK": task, "TACTEX_MULSA_MODEL_DIR": str(model_dir.resolve()),
            "TACTEX_MULSA_PRIOR_CORRECTION": str(prior_correction),

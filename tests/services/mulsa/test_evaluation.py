@@ -64,3 +64,21 @@ def test_attention_plot_draws_one_panel_per_variant(tmp_path) -> None:  # noqa: 
     out = evaluation.attention_plot([result("hard_slanted", True), result("back_flat", False)],
                                     tmp_path / "attention.png", "test")
     assert out is not None and out.stat().st_size > 5000
+
+
+def test_a_row_name_is_checked_before_any_stack_starts(tmp_path) -> None:  # noqa: ANN001
+    import asyncio
+
+    from services.mulsa.policy.checkpoints import save_checkpoint
+    from services.mulsa.policy.model import MulsaPolicy
+    from tests.services.mulsa.policy.synthetic import small_config
+
+    folder = tmp_path / "policy"
+    save_checkpoint(folder, MulsaPolicy(small_config("v")), seed=0, command="tests", metrics={})
+    with pytest.raises(ValueError, match="row name"):
+        asyncio.run(evaluation.evaluate_model(folder, "packing", ("left_flat",), 1, tmp_path, 5, 10.0,
+                                              row="mulsa arm/160"))
+    with pytest.raises(ValueError, match="prior correction to 0"):  # no class counts, no dataset: refused early
+        asyncio.run(evaluation.evaluate_model(folder, "packing", ("left_flat",), 1, tmp_path, 5, 10.0,
+                                              prior_correction=1.0))
+    assert not (tmp_path / "v").exists()  # no stack folder was made
