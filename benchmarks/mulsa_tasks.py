@@ -1,6 +1,7 @@
 """MULSA tasks on the rig: do the senses carry what the tasks need, and how fast do expert episodes run?
 
     python -m benchmarks.mulsa_tasks [--per-base 2] [--pours 1]   # docs/results/mulsa_tasks.md + .json
+    python -m benchmarks.mulsa_tasks --arm-stiffness 0.3          # the compliant arm: mulsa_tasks_arm0.3.md
 
 Packing, per base: the spectral centroid of what peg–bump contact adds to the base microphone (power
 spectrum of the contact steps less that of free motion; hard vs soft slope must differ clearly), the
@@ -16,7 +17,6 @@ configuration (96×128 images and tactile, 44.1 kHz audio: the "fast mode" datas
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import time
 
@@ -27,8 +27,9 @@ from services.core import reports as results
 from services.mulsa.actions import packing_label
 from sim_rig.audio.events import air_column_hz
 from sim_rig.audio.features import dominant_frequency, stft_power
+from sim_rig.tasks import task_config
 from sim_rig.tasks.packing import BASE_KINDS, PackingExpert, PackingTask
-from sim_rig.tasks.pouring import PouringExpert, PouringTask, default_config
+from sim_rig.tasks.pouring import PouringExpert, PouringTask
 from sim_rig.tasks.pouring.cups import FIXED_CUP
 
 RATE = 44100
@@ -38,11 +39,11 @@ TARGET_PACKING_S, TARGET_POURING_S, TARGET_SUCCESS, TARGET_POUR_G = 60.0, 120.0,
 PUSH_DOWN = packing_label(1, 1, 0)
 
 
-def packing_episode(kind: str, seed: int, late_steps: int = 0) -> dict:
+def packing_episode(kind: str, seed: int, late_steps: int = 0, arm_stiffness: float = 1.0) -> dict:
     """One expert episode; with `late_steps` the expert keeps pushing down that many steps after the first
     touch before it reacts (a policy that notices the contact late)."""
     t0 = time.perf_counter()
-    task = PackingTask(kind, seed)
+    task = PackingTask(kind, seed, task_config("packing", arm_stiffness))
     first = task.reset()
     expert = PackingExpert(task)
     contact_audio, free_audio, contact_shear, free_shear = [], [], [], []
@@ -94,9 +95,9 @@ def contact_centroid(contact: list[np.ndarray], free: list[np.ndarray], n_fft: i
     return (float((freqs[keep] * excess_db).sum() / total) if total > 0 else 0.0), level_db
 
 
-def pouring_episode(start: str, seed: int, shift_m: float = 0.0) -> dict:
+def pouring_episode(start: str, seed: int, shift_m: float = 0.0, arm_stiffness: float = 1.0) -> dict:
     t0 = time.perf_counter()
-    task = PouringTask.from_variant(start, seed, dataclasses.replace(default_config(), cup_shift_m=shift_m))
+    task = PouringTask.from_variant(start, seed, task_config("pouring", arm_stiffness, cup_shift_m=shift_m))
     obs = task.reset()
     expert = PouringExpert(task)
     chunks, fills, held, shear = [], [], [], []
@@ -144,13 +145,15 @@ def main() -> int:
     parser = argparse.ArgumentParser()
     parser.add_argument("--per-base", type=int, default=2, help="packing episodes per base")
     parser.add_argument("--pours", type=int, default=1, help="pouring episodes per start weight")
+    parser.add_argument("--arm-stiffness", type=float, default=1.0, help="scale on the arm's servo stiffness")
     args = parser.parse_args()
+    soft = args.arm_stiffness
 
     rows = [("metric", "measured", "target", "result")]
     figures: dict = {"expert_success": {}, "contact_centroid_hz": {}, "shear_contact_mm": {}, "shear_free_mm": {}}
     pack_seconds = []
     for kind in BASE_KINDS:
-        eps = [packing_episode(kind, seed) for seed in range(args.per_base)]
+        eps = [packing_episode(kind, seed, arm_stiffness=soft) for seed in range(args.per_base)]
         success = sum(e["success"] for e in eps) / len(eps)
         centroid, level = contact_centroid([c for e in eps for c in e["contact_audio"]],
                                            [c for e in eps for c in e["free_audio"]])
@@ -175,7 +178,7 @@ def main() -> int:
         if kind != "soft_slanted":  # the soft slope's expert never reacts: it pushes through
             limit = ArmSettings().max_force_n
             on_time = max(e["peak_force_n"] for e in eps)
-            late = max(packing_episode(kind, seed, late_steps=1)["peak_force_n"] for seed in range(args.per_base))
+            late = max(packing_episode(kind, seed, 1, soft)["peak_force_n"] for seed in range(args.per_base))
             figures.setdefault("peak_wrist_force_n", {})[kind] = {"on_time": round(on_time, 1),
                                                                  "one_step_late": round(late, 1)}
             rows.append((f"  peak wrist force, expert on time / one step late (N; arm limit {limit:g})",
@@ -184,8 +187,10 @@ def main() -> int:
     figures["hard_soft_centroid_ratio"] = round(ratio, 2)
     rows.append(("hard / soft slope contact centroid", f"{ratio:.1f}x", ">= 2x", "PASS" if ratio >= 2 else "FAIL"))
 
-    pours = {start: [pouring_episode(start, seed) for seed in range(args.pours)] for start in ("60", "100")}
-    tests = {start: [pouring_episode(start, seed, 0.0075) for seed in range(args.pours)] for start in ("110", "120")}
+    pours = {start: [pouring_episode(start, seed, arm_stiffness=soft) for seed in range(args.pours)]
+             for start in ("60", "100")}
+    tests = {start: [pouring_episode(start, seed, 0.0075, soft) for seed in range(args.pours)]
+             for start in ("110", "120")}
     errors = [abs(e["error_g"]) for eps in pours.values() for e in eps]
     pour_error = float(np.mean(errors))
     figures["expert_pour_error_g"] = round(pour_error, 3)
@@ -218,7 +223,9 @@ def main() -> int:
     rows.append(("pouring wall time per episode (s)", f"{figures['pouring_episode_s']:.1f}",
                  f"<= {TARGET_POURING_S:g}", "PASS" if figures["pouring_episode_s"] <= TARGET_POURING_S else "FAIL"))
     print(results.format_table(rows))
-    results.save("mulsa_tasks", rows, figures, "2 shared CPU cores; wall times include building the MuJoCo model"
+    figures["arm_stiffness"] = soft
+    results.save("mulsa_tasks" if soft == 1.0 else f"mulsa_tasks_arm{soft:g}", rows, figures,
+                 f"arm servo stiffness × {soft:g}; 2 shared CPU cores; wall times include building the MuJoCo model"
                  " and rendering the 96×128 table, wrist and tactile streams each step")
     print(json.dumps(figures))
     return 0
