@@ -6,16 +6,22 @@
 3. The centroid is the coordinate-wise median of the inner mask's back-projected 3-D points, in the
    camera frame (OpenCV axes: x right, y down, z forward), then mapped with base_T_camera.
 
+The default centroid (`band_filled_points`) keeps step 1's distrust of edge depth but not its dropping of
+edge pixels: the band's pixels stay in the median with the depth of the nearest inner pixel. `CENTROID_POINTS`
+names both; `tactex` is the seed's method as written.
+
 `top` is where the probe presses: the highest visible part, not the centroid (see its docstring); `place` is
 where the answer says the object is (the top, or a long object's middle).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import cv2
 import numpy as np
+from scipy import ndimage
 
 CANNY_LOW, CANNY_HIGH = 100, 200
 
@@ -62,14 +68,42 @@ def inner_points(mask: np.ndarray, depth: np.ndarray, camera: Pinhole,
     return us, vs, points
 
 
-def centroid(mask: np.ndarray, depth: np.ndarray, camera: Pinhole, band_px: int = 5) -> Centroid | None:
-    """The object's 3-D centroid in the camera frame; None when no inner pixel has a depth reading."""
-    found = inner_points(mask, depth, camera, band_px)
+def band_filled_points(mask: np.ndarray, depth: np.ndarray, camera: Pinhole,
+                       band_px: int = 5) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """(u, v, camera-frame N×3 points) of *every* pixel of `mask`: the edge band's pixels, and any without a
+    reading, take the depth of the nearest inner pixel with one. None when no inner pixel has depth.
+
+    Why not drop the band, as TactEx does: dropping changes which part of the object the median is taken over.
+    A carrot's tapered tip is all band, so the median slides 4–6 mm towards the thick end; a round fruit loses
+    its low rim, so the median rises ~1.6 mm. On 40 held-out scenes with exact masks (`var/diag/carrot_fill.py`)
+    the error against the visible-surface centroid drops from 1.85 mm mean (5.9 max, carrots) to 0.30 (1.3)."""
+    inner = inner_mask(mask, band_px) & (depth > 0)
+    if not inner.any():
+        return None
+    rows, cols = np.nonzero(mask.any(axis=1))[0], np.nonzero(mask.any(axis=0))[0]
+    window = np.s_[rows[0]:rows[-1] + 1, cols[0]:cols[-1] + 1]  # the inner pixels all lie in the mask's box
+    _, (near_v, near_u) = ndimage.distance_transform_edt(~inner[window], return_indices=True)
+    vs, us = np.nonzero(mask[window])
+    z = depth[window][near_v[vs, us], near_u[vs, us]].astype(np.float64)
+    us, vs = us + cols[0], vs + rows[0]
+    return us, vs, backproject(us.astype(np.float64), vs.astype(np.float64), z, camera)
+
+
+CentroidPoints = Callable[[np.ndarray, np.ndarray, Pinhole, int], "tuple[np.ndarray, np.ndarray, np.ndarray] | None"]
+CENTROID_POINTS: dict[str, CentroidPoints] = {"band_filled": band_filled_points, "tactex": inner_points}
+DEFAULT_CENTROID = "band_filled"
+
+
+def centroid(mask: np.ndarray, depth: np.ndarray, camera: Pinhole, band_px: int = 5,
+             method: str = DEFAULT_CENTROID) -> Centroid | None:
+    """The object's 3-D centroid in the camera frame by `method` (a `CENTROID_POINTS` name); None when no
+    inner pixel has a depth reading."""
+    found = CENTROID_POINTS[method](mask, depth, camera, band_px)
     return None if found is None else centroid_of(*found)
 
 
 def centroid_of(us: np.ndarray, vs: np.ndarray, points: np.ndarray) -> Centroid:
-    """The centroid of `inner_points`' output (pixel medians, coordinate-wise median of the points)."""
+    """The centroid of a `CENTROID_POINTS` output (pixel medians, coordinate-wise median of the points)."""
     return Centroid((float(np.median(us)), float(np.median(vs))), np.median(points, axis=0), len(vs))
 
 

@@ -7,8 +7,17 @@ import numpy as np
 from schemas.base import Vector3
 from schemas.perception import Detection
 from services.segmentation.backends import SegmentationBackend
-from services.segmentation.centroid import Pinhole, centroid_of, inner_points, place_of_points, to_base, top_of_points
-from services.segmentation.instances import box_xyxy
+from services.segmentation.centroid import (
+    CENTROID_POINTS,
+    DEFAULT_CENTROID,
+    Pinhole,
+    centroid_of,
+    inner_points,
+    place_of_points,
+    to_base,
+    top_of_points,
+)
+from services.segmentation.instances import Instance, box_xyxy
 
 
 def _vector(p: np.ndarray) -> Vector3:
@@ -16,17 +25,26 @@ def _vector(p: np.ndarray) -> Vector3:
 
 
 def detect(backend: SegmentationBackend, rgb: np.ndarray, depth: np.ndarray, labels: list[str], camera: Pinhole,
-           base_T_camera: np.ndarray | None, edge_band_px: int = 5) -> list[Detection]:
+           base_T_camera: np.ndarray | None, edge_band_px: int = 5,
+           centroid_method: str = DEFAULT_CENTROID) -> list[Detection]:
     """Detections of `labels`, best score first; `centroid_base` is None without extrinsics."""
+    return describe(backend.detect(rgb, depth, labels), depth, camera, base_T_camera, edge_band_px, centroid_method)
+
+
+def describe(instances: list[Instance], depth: np.ndarray, camera: Pinhole, base_T_camera: np.ndarray | None,
+             edge_band_px: int = 5, centroid_method: str = DEFAULT_CENTROID) -> list[Detection]:
+    """A backend's instances as detections: box, centroids (by `centroid_method`), top and place."""
+    centroid_points = CENTROID_POINTS[centroid_method]
     out = []
-    for instance in backend.detect(rgb, depth, labels):
-        inner = inner_points(instance.mask, depth, camera, edge_band_px)  # once: centroid, top and place share it
+    for instance in instances:
+        inner = inner_points(instance.mask, depth, camera, edge_band_px)  # once: top and place share it
         base_point = top_point = place_point = None
         if inner is None:  # no depth anywhere on the object: a probe cannot be aimed at it
             vs, us = np.nonzero(instance.mask)
             pixel, camera_point = (float(np.median(us)), float(np.median(vs))), None
         else:
-            found = centroid_of(*inner)
+            found = centroid_of(*(inner if centroid_points is inner_points
+                                  else centroid_points(instance.mask, depth, camera, edge_band_px)))
             pixel, camera_point = found.pixel, _vector(found.camera)
             if base_T_camera is not None:
                 base = to_base(inner[2], base_T_camera)

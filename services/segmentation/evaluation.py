@@ -26,9 +26,9 @@ import numpy as np
 from schemas.base import Vector3
 from services.core import reports
 from services.segmentation.backends import BackendContext, make_backend
-from services.segmentation.centroid import Pinhole, backproject, to_base
+from services.segmentation.centroid import DEFAULT_CENTROID, Pinhole, backproject, to_base
 from services.segmentation.dataset import SETTLE_S, scene_for
-from services.segmentation.detector import detect
+from services.segmentation.detector import describe
 from services.segmentation.metrics import mask_iou
 from services.segmentation.settings import SegmentationSettings
 from services.segmentation.store import MODELS_DIR, update_card
@@ -44,6 +44,9 @@ MATCH_IOU, SUCCESS_MM = 0.5, 5.0
 @dataclass(frozen=True)
 class EvalConfig:
     backends: tuple[str, ...] = ("dense", "oracle")  # each sees the same rendered frames
+    # each backend's instances get centroids by every method; rows of a method other than the first are
+    # named backend/method (timing covers the first)
+    centroid_methods: tuple[str, ...] = (DEFAULT_CENTROID, "tactex")
     model_dir: Path | None = None
     scenes: int = 60
     seed: int = 9
@@ -159,18 +162,24 @@ def run_evaluation(config: EvalConfig) -> list[EvalResult]:
     settings = {name: _settings(config, name) for name in config.backends}
     backends = {name: make_backend(name, BackendContext(settings[name], truth=lambda: current["truth"]))
                 for name in config.backends}
-    results = {name: EvalResult(config, name, b.model_id) for name, b in backends.items()}
+    first, *others = config.centroid_methods
+    results = {(name, method): EvalResult(config, name if method == first else f"{name}/{method}", b.model_id)
+               for name, b in backends.items() for method in config.centroid_methods}
     labels = sorted(PRODUCE)
     try:
         for index in range(config.scenes):
             frame = render_frame(config.seed, index, config.depth_frames)
             current["truth"] = (frame.instances, frame.kinds)
             for name, backend in backends.items():
+                band = settings[name].edge_band_px
                 started = time.perf_counter()
-                detections = detect(backend, frame.rgb, frame.depth, labels, frame.camera, frame.base_T_camera,
-                                    settings[name].edge_band_px)
-                results[name].frame_ms.append((time.perf_counter() - started) * 1000)
-                grade(results[name], frame, detections)
+                instances = backend.detect(frame.rgb, frame.depth, labels)
+                detections = describe(instances, frame.depth, frame.camera, frame.base_T_camera, band, first)
+                results[name, first].frame_ms.append((time.perf_counter() - started) * 1000)
+                grade(results[name, first], frame, detections)
+                for method in others:
+                    grade(results[name, method], frame,
+                          describe(instances, frame.depth, frame.camera, frame.base_T_camera, band, method))
     finally:
         for backend in backends.values():
             backend.close()
@@ -257,5 +266,7 @@ NOTES = ("Held-out generated scenes (seed {seed}, disjoint from the training ren
          "found: a detection of the right kind with IoU ≥ 0.5; success: found and centroid within 5 mm. "
          "mIoU counts missed objects as 0. ms/frame: backend + centroids on this CPU, median over scenes. "
          "oracle = the rig's exact masks: the upper bound the centroid method reaches with perfect masks. "
+         "Rows backend/tactex: the same masks with the seed's centroid, the edge band's pixels dropped "
+         "(unsuffixed rows: `band_filled`, the band's pixels kept with the nearest inner depth). "
          "From the body centre: horizontal distance of the centroid, the press point (top) and the answer's "
          "place (`Detection.place_base`) from the object's origin, mean over found objects.")

@@ -93,7 +93,7 @@ async def main(node: Node, settings: SegmentationSettings | None = None) -> None
         async with busy:
             found = await asyncio.to_thread(detect, backend, frame.rgb, frame.depth, wanted or known,
                                             Pinhole(intr.fx, intr.fy, intr.cx, intr.cy), extrinsics,
-                                            settings.edge_band_px)
+                                            settings.edge_band_px, settings.centroid_method)
         result = Detections(stamp=frame.stamp, camera=settings.camera, detections=found, model_id=backend.model_id)
         latest.put(result)
         return result

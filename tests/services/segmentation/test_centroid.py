@@ -2,10 +2,22 @@
 
 from __future__ import annotations
 
+from typing import get_args
+
 import numpy as np
 import pytest
 
-from services.segmentation.centroid import Pinhole, backproject, centroid, inner_mask, place, to_base, top
+from services.segmentation.centroid import (
+    CENTROID_POINTS,
+    Pinhole,
+    backproject,
+    band_filled_points,
+    centroid,
+    inner_mask,
+    place,
+    to_base,
+    top,
+)
 from services.segmentation.evaluation import truth_centroid
 from services.sensors.depth import median_depth
 
@@ -27,18 +39,57 @@ def test_inner_mask_drops_an_edge_band_and_keeps_tiny_masks() -> None:
     assert (inner_mask(tiny, band_px=7) == tiny).all()  # nothing would survive: all pixels are used
 
 
-def test_centroid_ignores_edge_depth_outliers_that_a_mean_would_follow() -> None:
+@pytest.mark.parametrize("method", sorted(CENTROID_POINTS))
+def test_centroid_ignores_edge_depth_outliers_that_a_mean_would_follow(method: str) -> None:
     mask = disc(40)
     depth = np.full(mask.shape, 0.50, np.float32)
     ring = mask & ~disc(37)
     depth[ring] = 0.80  # edge pixels seeing the table behind the object, as real sensors do
-    found = centroid(mask, depth, CAMERA, band_px=9)
+    depth[240, 320 + 39] = 0.0  # and some without a reading
+    found = centroid(mask, depth, CAMERA, band_px=9, method=method)
     assert found is not None
     assert found.camera == pytest.approx([0.0, 0.0, 0.50], abs=1e-6)
     assert found.pixel == pytest.approx((320.0, 240.0))
     vs, us = np.nonzero(mask)
     naive = backproject(us.astype(float), vs.astype(float), depth[vs, us].astype(float), CAMERA).mean(0)
     assert naive[2] > 0.52  # what the edge band is there to prevent
+
+
+def wedge() -> np.ndarray:
+    """A carrot's outline: 200 px long, 40 px wide at its left end tapering to a point at its right."""
+    yy, xx = np.mgrid[:480, :640]
+    return (xx >= 220) & (xx < 420) & (np.abs(yy - 240) <= 20 * (420 - xx) / 200)
+
+
+def test_band_filled_keeps_a_tapered_tip_that_dropping_the_band_loses() -> None:
+    mask = wedge()
+    depth = np.full(mask.shape, 0.50, np.float32)
+    vs, us = np.nonzero(mask)
+    filled = centroid(mask, depth, CAMERA, band_px=9, method="band_filled")
+    dropped = centroid(mask, depth, CAMERA, band_px=9, method="tactex")
+    assert filled is not None and dropped is not None
+    assert filled.pixel == pytest.approx((np.median(us), np.median(vs)))  # every pixel counts
+    assert filled.points == mask.sum()
+    assert dropped.pixel[0] < np.median(us) - 3  # the tip is all band: the median slides to the thick end
+
+
+def test_band_filled_points_take_the_nearest_inner_depth_and_need_one() -> None:
+    mask = disc(30)
+    depth = np.where(np.mgrid[:480, :640][1] < 320, 0.4, 0.6).astype(np.float32)
+    depth[mask & ~inner_mask(mask, 7)] = 0.0  # no reading anywhere on the band
+    us, vs, points = band_filled_points(mask, depth, CAMERA, band_px=7)
+    assert len(us) == mask.sum()
+    assert set(np.round(points[:, 2], 6)) == {0.4, 0.6}
+    assert (points[us < 310, 2] == pytest.approx(0.4)) and (points[us > 330, 2] == pytest.approx(0.6))
+    assert band_filled_points(mask, np.zeros_like(depth), CAMERA) is None
+
+
+def test_the_settings_offer_every_centroid_method() -> None:
+    from services.segmentation.settings import SegmentationSettings
+
+    offered = get_args(SegmentationSettings.model_fields["centroid_method"].annotation)
+    assert set(offered) == set(CENTROID_POINTS)
+    assert SegmentationSettings().centroid_method in CENTROID_POINTS
 
 
 def test_centroid_without_depth_is_none_and_base_frame_applies_the_transform() -> None:
