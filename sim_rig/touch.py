@@ -7,6 +7,10 @@ simulation (sim_rig.tactile) turns that map into an image.
 
 Rays start from one point far behind the pad (`mj_multiRay` casts from a single point), which makes
 them parallel to within ~1°; the lateral error at the few-mm gaps that matter is well under a pixel.
+
+Before casting, one test per geom asks whether anything the pad can touch comes within reach of the ray
+bundle at all (bounding spheres, planes by their side); in free air, most of a probe's time, the map is
+all +inf without a ray. The cast was ~15 % of the rig's wall time in a scenario run.
 """
 
 from __future__ import annotations
@@ -38,18 +42,55 @@ class GapSensor:
         n = local.shape[0]
         self._geomid = np.empty(n, np.int32)
         self._dist = np.empty(n, np.float64)
+        # the bundle lies in a capsule around its axis: from the virtual origin to RANGE_M past the gel,
+        # as wide as the sensing area's corner rays are there
+        self._reach_m = float((BEHIND_M + RANGE_M) / self._cos.min())
+        self._radius_m = float(np.hypot(*area_mm) / 2000 * (BEHIND_M + RANGE_M) / BEHIND_M)
+        touchable = model.geom_group == OBJECT_GROUP
+        if exclude_body >= 0:
+            touchable &= model.geom_bodyid != exclude_body
+        is_plane = model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE
+        self._boxed = np.nonzero(touchable & ~is_plane)[0]  # geoms with a finite box in their own frame
+        self._planes = np.nonzero(touchable & is_plane)[0]
+        self._box_centre = model.geom_aabb[self._boxed, :3]
+        self._box_half = model.geom_aabb[self._boxed, 3:]
 
     def gap_mm(self, data: mujoco.MjData, origin: np.ndarray, rotation: np.ndarray) -> np.ndarray:
         """`origin`: gel-surface centre in the world (m); `rotation`: 3×3 pad frame, +z = press direction."""
         start = origin - rotation[:, 2] * BEHIND_M
+        if not self.in_reach(data, start, rotation[:, 2]):
+            self._geomid.fill(-1)
+            return np.full(self.shape, np.inf)
         vec = (self._local_dirs @ rotation.T).ravel()
         mujoco.mj_multiRay(self.model, data, start, vec, self._geomgroup, True, self.exclude_body,
                            self._geomid, self._dist, None, len(self._dist), BEHIND_M + RANGE_M)
         along_axis = self._dist * self._cos - BEHIND_M  # distance past the gel plane along +z
         # cutoff culls by bounding volume only (planes always pass): drop far hits here
         hit = (self._geomid >= 0) & (self._dist <= BEHIND_M + RANGE_M)
+        self._geomid[~hit] = -1  # touched_geoms and geom_at_min count what is in range only
         gap = np.where(hit, along_axis, np.inf)
         return (gap * 1000.0).reshape(self.shape)
+
+    def in_reach(self, data: mujoco.MjData, start: np.ndarray, axis: np.ndarray) -> bool:
+        """Whether a touchable geom may meet the bundle cast from `start` along `axis`. Conservative: the
+        bundle's capsule, boxed in each geom's frame, overlaps the geom's bounding box, or comes within
+        its radius of a plane's front side."""
+        end = start + axis * self._reach_m
+        if len(self._planes):
+            normals = data.geom_xmat[self._planes].reshape(-1, 3, 3)[:, :, 2]
+            points = data.geom_xpos[self._planes]
+            nearest = np.minimum(((start - points) * normals).sum(1), ((end - points) * normals).sum(1))
+            if (nearest <= self._radius_m).any():
+                return True
+        if len(self._boxed):
+            frames = data.geom_xmat[self._boxed].reshape(-1, 3, 3)  # geom → world
+            positions = data.geom_xpos[self._boxed]
+            a = np.einsum("nji,nj->ni", frames, start - positions) - self._box_centre  # ends in each box's frame
+            b = np.einsum("nji,nj->ni", frames, end - positions) - self._box_centre
+            gap = np.maximum(np.minimum(a, b) - self._box_half, -np.maximum(a, b) - self._box_half)
+            if (gap <= self._radius_m).all(axis=1).any():  # the segment's box, widened, overlaps on every axis
+                return True
+        return False
 
     def touched_geoms(self) -> set[int]:
         """Geoms hit by the last `gap_mm` call."""

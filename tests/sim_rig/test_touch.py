@@ -41,3 +41,29 @@ def test_nothing_in_range_is_infinite(sphere_world: World) -> None:
     sensor = GapSensor(sphere_world.model)
     far = np.array([0.3, 0.3, 0.3])
     assert np.isinf(sensor.gap_mm(sphere_world.data, far, DOWN)).all()
+
+
+class AlwaysCasting(GapSensor):
+    def in_reach(self, data, start, axis) -> bool:  # noqa: ANN001 - the reference: every call casts
+        return True
+
+
+def test_the_reach_test_never_changes_a_gap_map(sphere_world: World) -> None:
+    """Poses from touching to well clear of the sphere and the table, tilted: skipping the cast where
+    nothing is in reach gives the map the full cast gives, and skips it in free air."""
+    fast, full = GapSensor(sphere_world.model), AlwaysCasting(sphere_world.model)
+    top = np.array(sphere_world.truth()[0].position) + [0, 0, 0.020]
+    rng = np.random.default_rng(0)
+    skipped = 0
+    for _ in range(200):
+        origin = top + rng.uniform([-0.05, -0.05, -0.002], [0.05, 0.05, 0.08])
+        tilt = rng.uniform(-0.4, 0.4, size=2)
+        cx, sx, cy, sy = np.cos(tilt[0]), np.sin(tilt[0]), np.cos(tilt[1]), np.sin(tilt[1])
+        rotation = DOWN @ np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]]) @ np.array([[cy, 0, sy], [0, 1, 0],
+                                                                                     [-sy, 0, cy]])
+        start = origin - rotation[:, 2] * 0.5
+        skipped += not fast.in_reach(sphere_world.data, start, rotation[:, 2])
+        np.testing.assert_array_equal(fast.gap_mm(sphere_world.data, origin, rotation),
+                                      full.gap_mm(sphere_world.data, origin, rotation))
+        assert fast.geom_at_min() == full.geom_at_min()
+    assert 20 < skipped < 180  # both branches ran
