@@ -25,6 +25,10 @@ def generate(
     seed: Annotated[int, typer.Option("--seed", help="dataset seed")] = 0,
     episodes: Annotated[int | None, typer.Option("--episodes", min=1, help="MULSA datasets: episodes to record"
                                                  " (default: the full dataset)")] = None,
+    policy: Annotated[Path | None, typer.Option("--policy", help="MULSA datasets: a trained policy drives the"
+                                                " episodes recorded now, the expert labels them (DAgger)")] = None,
+    beta: Annotated[float, typer.Option("--beta", min=0.0, max=1.0, help="with --policy: share of steps the"
+                                        " expert's action is executed instead")] = 0.0,
 ) -> None:
     """Generate dataset NAME into --out; resumable: presses or episodes already on disk are skipped."""
     os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco (the MULSA tasks render)
@@ -33,7 +37,10 @@ def generate(
         raise typer.BadParameter(f"unknown dataset {name!r}; known: {', '.join(sorted(runners))}")
     command = " ".join(["tactex", *sys.argv[1:]]) if Path(sys.argv[0]).name == "tactex" else \
         f"tactex dataset generate {name} --out {out} --n {n} --episodes {episodes} --workers {workers} --seed {seed}"
-    print(json.dumps(runners[name](name, out, n if episodes is None else episodes, workers, seed, command)))
+    if policy is not None and name in _hardness_names():
+        raise typer.BadParameter("--policy drives MULSA episodes; a hardness dataset has none")
+    extra = {} if policy is None else {"policy": policy, "beta": beta}
+    print(json.dumps(runners[name](name, out, n if episodes is None else episodes, workers, seed, command, **extra)))
 
 
 def _hardness(name: str, out: Path, n: int | None, workers: int, seed: int, command: str) -> dict:
@@ -45,13 +52,22 @@ def _hardness(name: str, out: Path, n: int | None, workers: int, seed: int, comm
             "mean_press_s": round(result.press_seconds, 3)}
 
 
-def _mulsa(name: str, out: Path, episodes: int | None, workers: int, seed: int, command: str) -> dict:
+def _mulsa(name: str, out: Path, episodes: int | None, workers: int, seed: int, command: str,
+           policy: Path | None = None, beta: float = 0.0) -> dict:
     from services.mulsa.datasets import generate as run
+    from services.mulsa.datasets.dagger import Rollout
 
-    result = run(name, out, episodes=episodes, workers=workers, seed=seed, command=command)
+    rollout = None if policy is None else Rollout(policy, beta)
+    result = run(name, out, episodes=episodes, workers=workers, seed=seed, command=command, rollout=rollout)
     return {"out": str(result.out), "planned": result.planned, "written": result.written,
             "skipped": result.skipped, "seconds": round(result.seconds, 2),
             "mean_episode_s": round(result.episode_seconds, 2)}
+
+
+def _hardness_names() -> set[str]:
+    from services.tactile.datasets.generators import GENERATORS
+
+    return set(GENERATORS)
 
 
 def _runners() -> dict[str, Callable[..., dict]]:

@@ -218,7 +218,7 @@ def summary(result: EvalResult) -> dict:
                       "centroid_error_mm": overall["centroid_error_mm"] is not None
                       and overall["centroid_error_mm"] <= TARGETS["centroid_error_mm"],
                       "success_per_kind": min_success >= TARGETS["success_per_kind"],
-                      "ms_per_frame": ms is not None and ms <= TARGETS["ms_per_frame"]}}
+                      "ms_per_frame": None if ms is None else ms <= TARGETS["ms_per_frame"]}}  # untimed rows: None
 
 
 def _cell(value: object) -> str:

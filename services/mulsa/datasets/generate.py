@@ -12,6 +12,7 @@ from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
+from services.mulsa.datasets.dagger import Rollout
 from services.mulsa.datasets.episodes import EpisodePlan, plan
 from services.mulsa.datasets.index import write_index
 from services.mulsa.datasets.info import dataset_info
@@ -66,20 +67,23 @@ def get(name: str) -> DatasetSpec:
         raise KeyError(f"unknown MULSA dataset {name!r}; known: {sorted(DATASETS)}") from None
 
 
-def _record_one(job: tuple[dict, str, float]) -> float:
+def _record_one(job: tuple[dict, str, float, dict | None]) -> float:
     """Record and write one episode (in a worker: only plain values cross processes)."""
     from services.mulsa.datasets.record import record_episode
     from sim_rig.tasks import task_config
 
-    plan_dict, out, arm_stiffness = job
+    plan_dict, out, arm_stiffness, rollout = job
     t0 = time.perf_counter()
     episode = EpisodePlan(**plan_dict)
-    write_episode(Path(out), record_episode(episode, task_config(episode.task, arm_stiffness)))
+    driven = None if rollout is None else Rollout(Path(rollout["policy_dir"]), rollout["beta"])
+    write_episode(Path(out), record_episode(episode, task_config(episode.task, arm_stiffness), driven))
     return time.perf_counter() - t0
 
 
 def generate(name: str, out: Path | str, episodes: int | None = None, workers: int = 1, seed: int = 0,
-             command: str = "", progress: bool = True) -> GenerateResult:
+             command: str = "", progress: bool = True, rollout: Rollout | None = None) -> GenerateResult:
+    """Record the episodes of dataset NAME not yet in OUT. With `rollout`, the ones recorded now are DAgger
+    episodes (`dagger.py`); those already on disk keep their driver (each episode's meta names it)."""
     from sim_rig.tasks import TASKS
 
     spec = get(name)
@@ -91,7 +95,8 @@ def generate(name: str, out: Path | str, episodes: int | None = None, workers: i
     if count < 1:
         raise ValueError("episodes must be at least 1")
     plans = plan(spec.task, task.variants, count, seed)
-    todo = [(p.as_dict(), str(out), spec.arm_stiffness) for p in plans if not is_written(out, p.index)]
+    driven = None if rollout is None else rollout.as_dict()
+    todo = [(p.as_dict(), str(out), spec.arm_stiffness, driven) for p in plans if not is_written(out, p.index)]
     t0 = time.perf_counter()
     bar = Progress(len(todo), name) if progress and todo else None
     durations: list[float] = []
@@ -130,6 +135,10 @@ def _card(spec: DatasetSpec, metas: list[dict], seed: int, count: int, command: 
     by_variant: dict[str, list[dict]] = {}
     for m in metas:
         by_variant.setdefault(m["variant"], []).append(m)
+    expert_runs: dict[str, list[dict]] = {}  # the expert's figures: episodes it drove (not DAgger's)
+    for m in metas:
+        if m.get("driver", "expert") == "expert":
+            expert_runs.setdefault(m["variant"], []).append(m)
     return {
         "name": spec.name,
         "description": spec.description,
@@ -143,15 +152,30 @@ def _card(spec: DatasetSpec, metas: list[dict], seed: int, count: int, command: 
         "counts": {"episodes": count, "steps": sum(m["length"] for m in metas),
                    "by_split": dict(sorted(Counter(m["split"] for m in metas).items())),
                    "by_variant": {k: len(v) for k, v in sorted(by_variant.items())}},
+        "drivers": _drivers(metas),
         "expert": {k: {"success_rate": round(sum(m["success"] for m in v) / len(v), 3),
                        "mean_length": round(sum(m["length"] for m in v) / len(v), 1),
                        **({"mean_pour_error_g": round(sum(abs(m["pour_error_g"]) for m in v) / len(v), 3)}
                           if "pour_error_g" in v[0] else {})}
-                   for k, v in sorted(by_variant.items())},
+                   for k, v in sorted(expert_runs.items())},
         "format": info,
         "timing": {"workers": workers, "episodes_timed": timed, "mean_episode_s": round(mean_s, 2),
                    "note": "wall time per episode in the last run, per worker, on the machine that ran it"},
     }
+
+
+def _drivers(metas: list[dict]) -> dict:
+    """Who drove the episodes: the expert, or a policy (DAgger, `dagger.py`) with its success and steps."""
+    out: dict[str, dict] = {}
+    for m in metas:
+        key = "expert" if m.get("driver", "expert") == "expert" else f"policy {m['policy']} beta {m['beta']:g}"
+        entry = out.setdefault(key, {"episodes": 0, "successes": 0})
+        entry["episodes"] += 1
+        entry["successes"] += bool(m["success"])
+        if key != "expert":
+            entry.update(policy_sha256=m["policy_sha256"])
+            entry["policy_steps"] = entry.get("policy_steps", 0) + m["policy_steps"]
+    return out
 
 
 def _card_markdown(card: dict) -> str:
@@ -161,6 +185,10 @@ def _card_markdown(card: dict) -> str:
     for variant, stats in card["expert"].items():
         lines.append(f"| {variant} | {card['counts']['by_variant'][variant]} | {stats['success_rate']} |"
                      f" {stats['mean_length']} |")
+    if set(card["drivers"]) != {"expert"}:
+        lines += ["", "Drivers (DAgger: a policy drove, the expert labelled; `services/mulsa/datasets/dagger.py`):", ""]
+        lines += [f"- {who}: {d['episodes']} episodes, {d['successes']} succeeded"
+                  for who, d in card["drivers"].items()]
     lines += ["", "Layout: LeRobotDataset v3 (`meta/info.json`): one parquet table per episode under `data/`,"
               " PNG frames under `images/`, 44.1 kHz audio as npy under `audio/`, episode and task tables under"
               " `meta/`. Read with `services.mulsa.datasets.iter_samples`; details in"

@@ -1,4 +1,5 @@
-"""Run one expert episode on the rig and collect its synchronised streams at the control rate.
+"""Run one expert episode on the rig and collect its synchronised streams at the control rate (or a DAgger
+episode, `dagger.py`: a policy drives and the expert labels).
 
 Step t holds the observation the policy sees at t (images, tactile, scale, torques, pose, and the
 audio of the control period that ended there) and the expert's action label at t. Audio is kept at
@@ -12,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from services.mulsa.datasets.dagger import PolicyDriver, Rollout
 from services.mulsa.datasets.episodes import EpisodePlan
 from sim_rig.tasks import TASKS
 
@@ -25,9 +27,12 @@ class EpisodeRecord:
     meta: dict = field(default_factory=dict)
 
 
-def record_episode(plan: EpisodePlan, config: object | None = None) -> EpisodeRecord:
+def record_episode(plan: EpisodePlan, config: object | None = None, rollout: Rollout | None = None) -> EpisodeRecord:
+    """The expert's episode; with `rollout`, a DAgger episode: the policy drives, the expert labels."""
     spec = TASKS[plan.task]
     t0 = time.perf_counter()
+    # the driver first: torch must load before the task's first EGL render (PolicyDriver says why)
+    driver = None if rollout is None else PolicyDriver(rollout, plan.task, plan.seed)
     task = spec.make(plan.variant, plan.seed, config)
     try:
         obs = task.reset()
@@ -37,7 +42,7 @@ def record_episode(plan: EpisodePlan, config: object | None = None) -> EpisodeRe
         while True:
             label = int(expert.act())
             steps.append((obs, label))
-            result = task.step(label)
+            result = task.step(label if driver is None else driver.choose(obs, label))
             obs = result.observation
             if result.done:
                 success = bool(result.success)
@@ -62,5 +67,8 @@ def record_episode(plan: EpisodePlan, config: object | None = None) -> EpisodeRe
         table[f"truth_{key}"] = np.array([o.extra.get(key, np.nan) for o in observations], np.float32)
     audio = np.concatenate([o.audio for o in observations], axis=1).astype(np.float32)
     meta = {**plan.as_dict(), "length": t_count, "success": success, "seconds": round(time.perf_counter() - t0, 3),
-            **summary}
+            **summary, "driver": "expert" if driver is None else "policy"}
+    if driver is not None:
+        meta.update(policy=driver.card.get("model"), policy_sha256=driver.card.get("weights_sha256"),
+                    beta=driver.beta, policy_steps=driver.policy_steps)
     return EpisodeRecord(plan, frames, table, audio, meta)

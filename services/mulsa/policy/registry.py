@@ -39,6 +39,8 @@ MODELS: dict[str, ModelSpec] = {
     "v_ft": ModelSpec("table camera + force-torque (6×7 joint torques) instead of audio and touch (seed §6)",
                       modalities=("table", "torques")),
     "v_wrist": ModelSpec("table + wrist camera (seed §7)", modalities=("table", "wrist")),
+    "mulsa_wrist": ModelSpec("MULSA with the wrist camera too: table + wrist camera + audio + touch, attention",
+                             modalities=("table", "wrist", "audio", "tactile")),
     "audio_magnitude": ModelSpec("V+A+T with magnitude-only audio: flat spectrum per window (seed §8)",
                                  audio_mode="magnitude"),
     "audio_frequency": ModelSpec("V+A+T with frequency-only audio: each window normalised (seed §8)",

@@ -3,7 +3,8 @@
 Align the peg over the pocket centre, push down, and react only when the peg touches the bump (as the
 human operators did, who saw just the sensor streams): on the hard slope back off (−x) and insert
 along the back wall; on the soft slope keep pushing through the sponge; on a flat bump move away from
-it (+x for the back bump, −y for the left one), then push down.
+it (+x for the back bump, −y for the left one), then push down. A peg that drifts off the centre before
+the bump is aligned again.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from services.mulsa.actions import packing_label
 from sim_rig.tasks.packing.task import PEG_RADIUS_M, PackingTask
 
 ALIGN_TOL_M = 0.16e-3  # half an x/y step
+REALIGN_M = 1.0e-3  # before the bump, a drift this large is aligned again (as an operator would)
 CONTACT_N = 0.3
 
 
@@ -33,6 +35,8 @@ class PackingExpert:
     def act(self) -> int:
         t = self.task
         x, y = t.peg_in_base()
+        if self.aligned and not self.touched and max(abs(x), abs(y)) > REALIGN_M:
+            self.aligned = False  # never in its own episodes; where a policy drove (DAgger labels) it is
         if not self.aligned:
             ix, iy = _toward(-x), _toward(-y)
             self.aligned = ix == 1 and iy == 1

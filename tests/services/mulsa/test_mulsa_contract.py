@@ -11,7 +11,6 @@ import json
 from pathlib import Path
 
 import pytest
-import torch
 
 from schemas.arm import EStop
 from schemas.mulsa import PolicyStart, PolicyStatus, PolicyStep, PolicyStop, TaskReset, TaskState
@@ -26,19 +25,10 @@ from schemas.topics import (
 )
 from services.core import BadRequest, Conflict, Node, ServiceUnavailable
 from services.mulsa.evaluation import ARM_ENV, Harness
-from services.mulsa.policy.checkpoints import save_checkpoint
-from services.mulsa.policy.model import MulsaPolicy
-from services.mulsa.policy.registry import make_config
 from tests.conftest import Bus, wait_alive
+from tests.services.mulsa.helpers import tiny_policy
 
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(400)]
-
-
-def tiny_policy(folder: Path, name: str = "mulsa") -> Path:
-    torch.manual_seed(0)
-    model = MulsaPolicy(make_config(name, "packing", "cpu", resize=(24, 32), crop=(20, 28), hidden=64))
-    save_checkpoint(folder, model, seed=0, command="tests: untrained", metrics={})
-    return folder
 
 
 async def status_where(statuses, predicate, timeout: float = 60.0) -> PolicyStatus:  # noqa: ANN001

@@ -12,6 +12,7 @@ import pyarrow.parquet as pq
 import pytest
 from typer.testing import CliRunner
 
+from services.mulsa.actions import packing_label
 from services.mulsa.datasets import iter_samples, read_episodes, read_frames, read_table
 from services.mulsa.datasets.episodes import plan
 from services.mulsa.datasets.index import read_tasks, write_index
@@ -20,6 +21,7 @@ from services.mulsa.datasets.layout import STREAMS, audio_path, data_path, image
 from services.mulsa.datasets.record import EpisodeRecord
 from services.mulsa.datasets.samples import history_indices, recent_audio, split_actions
 from services.mulsa.datasets.storage import is_written, remove_partial, write_episode
+from tests.services.mulsa.helpers import tiny_policy  # at the top: torchvision before any EGL render (PolicyDriver)
 
 H, W = 24, 32
 
@@ -217,3 +219,39 @@ def test_episode_playback_writes_strips_and_spectrograms(tmp_path) -> None:
     assert strip.shape == (192, 4 * 256, 3)
     with pytest.raises(KeyError):
         write_episode_views(tmp_path / "ds", 9, tmp_path / "view")
+
+
+@pytest.mark.slow
+def test_dagger_episodes_are_driven_by_the_policy_and_labelled_by_the_expert(tmp_path) -> None:
+    """Episode 0 by the expert, then episode 1 with an untrained policy driving: the episode differs from the
+    expert's own episode 1, every stored label is the expert's reaction (an align, descend or bump move, not a
+    random one of 27), and the card says who drove what."""
+    from services.cli.dataset_command import app
+
+    runner = CliRunner()
+    expert_only, mixed = tmp_path / "expert", tmp_path / "dagger"
+    for folder, count in ((expert_only, "2"), (mixed, "1")):
+        result = runner.invoke(app, ["generate", "mulsa-packing", "--out", str(folder), "--episodes", count])
+        assert result.exit_code == 0, result.output
+    policy = tiny_policy(tmp_path / "policy")
+    driven = runner.invoke(app, ["generate", "mulsa-packing", "--out", str(mixed), "--episodes", "2",
+                                 "--policy", str(policy), "--beta", "0.25"])
+    assert driven.exit_code == 0, driven.output
+    episodes = {r["index"]: r for r in read_episodes(mixed)}
+    assert episodes[0]["driver"] == "expert" and episodes[1]["driver"] == "policy"
+    assert 0 < episodes[1]["policy_steps"] < episodes[1]["length"]  # beta 0.25: the expert drove some steps
+    np.testing.assert_array_equal(read_table(mixed, 0)["action"], read_table(expert_only, 0)["action"])
+    labels, own = read_table(mixed, 1)["action"], read_table(expert_only, 1)["action"]
+    assert len(labels) != len(own) or not np.array_equal(labels, own)
+    assert set(labels.tolist()) <= EXPERT_LABELS
+    drivers = json.loads((mixed / "card.json").read_text())["drivers"]
+    assert drivers["expert"]["episodes"] == 1
+    (key,) = (k for k in drivers if k.startswith("policy"))
+    assert drivers[key]["episodes"] == 1 and drivers[key]["policy_steps"] == episodes[1]["policy_steps"]
+    assert runner.invoke(app, ["generate", "hardness-pretrain", "--out", str(tmp_path / "h"), "--n", "1",
+                               "--policy", str(policy)]).exit_code != 0
+
+
+# what the packing expert ever answers: align (x, y ± or stay, z stay), descend, the four bump reactions
+EXPERT_LABELS = {packing_label(ix, iy, 1) for ix in range(3) for iy in range(3) if (ix, iy) != (1, 1)} | {
+    packing_label(1, 1, 0)}
