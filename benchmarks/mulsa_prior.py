@@ -1,7 +1,7 @@
 """How much of the training prior a MULSA policy should add back when it decides (`policy/prior.py`).
 
     python -m benchmarks.mulsa_prior --model-dir var/models/mulsa-pouring-mulsa [--weights 0,0.5,1,1.5]
-                                     [--episodes 5]          # docs/results/mulsa_prior_<task>.md + .json
+                                     [--episodes 5] [--name N]  # docs/results/mulsa_prior_<task>[_N].md + .json
 
 In process (task and policy in one loop, the policy fed by `EpisodeHistory` as the service feeds it), on
 the demonstrations' conditions (pouring: the 60 / 100 g starts, fixed cup in place; packing: the four
@@ -69,6 +69,7 @@ def main() -> int:
     parser.add_argument("--weights", default="0,0.5,1,1.5", help="prior-correction weights, comma separated")
     parser.add_argument("--episodes", type=int, default=5, help="per variant and weight")
     parser.add_argument("--threads", type=int, default=1)
+    parser.add_argument("--name", default="", help="results file mulsa_prior_<task>_<name> (default: _<task>)")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     model, card = load_checkpoint(args.model_dir)
@@ -105,7 +106,7 @@ def main() -> int:
         figures["per_weight"][weight] = {**per, "episodes": eps}
         rows.append((weight, *cells, f"{per['success']:.2f}"))
     print(results.format_table(rows))
-    results.save(f"mulsa_prior_{task}", rows, figures,
+    results.save(f"mulsa_prior_{task}" + (f"_{args.name}" if args.name else ""), rows, figures,
                  f"model {card['model']} on {task} ({args.model_dir}); in process, no services; demonstration "
                  f"conditions, seeds {SEED_BASE}+i; {args.episodes} episodes per variant and weight")
     print(json.dumps({"task": task, **{w: {k: v for k, v in f.items() if k != "episodes"}
