@@ -35,7 +35,7 @@ class PolicyDriver:
 
     Build it before the process first renders with MuJoCo's EGL backend: importing torchvision (its triton
     import) after Mesa's EGL has rendered crashed the interpreter with a segmentation fault on this machine
-    (`import torchvision` after two task resets, MuJoCo 3 on Mesa llvmpipe)."""
+    (`import torchvision` after two task resets; MuJoCo 4.0, Mesa EGL)."""
 
     def __init__(self, rollout: Rollout, task: str, seed: int) -> None:
         import torch
