@@ -37,7 +37,7 @@ def generate(
         raise typer.BadParameter(f"unknown dataset {name!r}; known: {', '.join(sorted(runners))}")
     command = " ".join(["tactex", *sys.argv[1:]]) if Path(sys.argv[0]).name == "tactex" else \
         f"tactex dataset generate {name} --out {out} --n {n} --episodes {episodes} --workers {workers} --seed {seed}"
-    if policy is not None and name in _hardness_names():
+    if policy is not None and runners[name] is not _mulsa:
         raise typer.BadParameter("--policy drives MULSA episodes; a hardness dataset has none")
     extra = {} if policy is None else {"policy": policy, "beta": beta}
     print(json.dumps(runners[name](name, out, n if episodes is None else episodes, workers, seed, command, **extra)))
@@ -62,12 +62,6 @@ def _mulsa(name: str, out: Path, episodes: int | None, workers: int, seed: int, 
     return {"out": str(result.out), "planned": result.planned, "written": result.written,
             "skipped": result.skipped, "seconds": round(result.seconds, 2),
             "mean_episode_s": round(result.episode_seconds, 2)}
-
-
-def _hardness_names() -> set[str]:
-    from services.tactile.datasets.generators import GENERATORS
-
-    return set(GENERATORS)
 
 
 def _runners() -> dict[str, Callable[..., dict]]:
