@@ -9,8 +9,9 @@ Rays start from one point far behind the pad (`mj_multiRay` casts from a single 
 them parallel to within ~1°; the lateral error at the few-mm gaps that matter is well under a pixel.
 
 Before casting, one test per geom asks whether anything the pad can touch comes within reach of the ray
-bundle at all (bounding spheres, planes by their side); in free air, most of a probe's time, the map is
-all +inf without a ray. The cast was ~15 % of the rig's wall time in a scenario run.
+bundle at all (bounding boxes, planes by their side). In free air the map is all +inf without a ray:
+0.05–0.12 ms instead of 1.2 for the GelSight's 60×80 ray grid; near an object the test adds ~45 µs to a
+~5 ms cast.
 """
 
 from __future__ import annotations

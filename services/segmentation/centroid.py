@@ -75,8 +75,9 @@ def band_filled_points(mask: np.ndarray, depth: np.ndarray, camera: Pinhole,
 
     Why not drop the band, as TactEx does: dropping changes which part of the object the median is taken over.
     A carrot's tapered tip is all band, so the median slides 4–6 mm towards the thick end; a round fruit loses
-    its low rim, so the median rises ~1.6 mm. On 40 held-out scenes with exact masks (`var/diag/carrot_fill.py`)
-    the error against the visible-surface centroid drops from 1.85 mm mean (5.9 max, carrots) to 0.30 (1.3)."""
+    its low rim, so the median rises ~1.6 mm. On the segmentation benchmark's 60 held-out scenes with exact
+    masks (rows `oracle` and `oracle/tactex`), the error against the visible-surface centroid drops from 1.87 mm
+    mean (carrots 5.54) to 0.32 (carrots 0.62)."""
     inner = inner_mask(mask, band_px) & (depth > 0)
     if not inner.any():
         return None

@@ -133,10 +133,9 @@ def _card(spec: DatasetSpec, metas: list[dict], seed: int, count: int, command: 
     import pyarrow
 
     by_variant: dict[str, list[dict]] = {}
-    for m in metas:
-        by_variant.setdefault(m["variant"], []).append(m)
     expert_runs: dict[str, list[dict]] = {}  # the expert's figures: episodes it drove (not DAgger's)
     for m in metas:
+        by_variant.setdefault(m["variant"], []).append(m)
         if m.get("driver", "expert") == "expert":
             expert_runs.setdefault(m["variant"], []).append(m)
     return {
