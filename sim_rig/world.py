@@ -264,9 +264,7 @@ class World:
 
     def intrinsics(self) -> tuple[float, float, float, float]:
         """(fx, fy, cx, cy) of the table camera in pixels."""
-        width, height = self.scene.camera.size
-        fy = D435_FY[self.scene.camera.resolution]
-        return fy, fy, width / 2, height / 2
+        return intrinsics_of(self.scene)
 
     # --- privileged truth ----------------------------------------------------------------------
     def truth(self) -> list[ObjectTruth]:
@@ -281,3 +279,10 @@ class World:
         if self._camera is not None:
             self._camera.close()
             self._camera = None
+
+
+def intrinsics_of(scene: Scene) -> tuple[float, float, float, float]:
+    """(fx, fy, cx, cy) in pixels of `scene`'s table camera."""
+    width, height = scene.camera.size
+    fy = D435_FY[scene.camera.resolution]
+    return fy, fy, width / 2, height / 2

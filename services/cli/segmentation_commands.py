@@ -52,9 +52,39 @@ def train(
              "background_weight": background_weight}
     config = replace(TrainConfig(seed=seed, threads=threads, depth=depth),
                      **{k: v for k, v in given.items() if v is not None})
-    card = run(data, out or MODELS_DIR / DEFAULT_MODEL_ID, config, command=command, data_card=data_card, init=init)
+    folder = out or MODELS_DIR / DEFAULT_MODEL_ID
+    card = run(data, folder, config, command=command, data_card=data_card, init=init)
+    _fit_shape(data, folder, command)
     print(json.dumps({"out": str(out or MODELS_DIR / DEFAULT_MODEL_ID), **card["validation"],
                       "seconds": card["train"]["seconds"]}))
+
+
+def _fit_shape(data: Path, folder: Path, command: str) -> dict:
+    from services.segmentation.shape_fit import fit_shape_prior
+    from services.segmentation.store import update_card
+
+    summary = {**fit_shape_prior(data, folder), "command": command}
+    update_card(folder, shape_prior=summary)
+    return summary
+
+
+def train_shape(
+    data: Annotated[Path, typer.Option("--data", help="render folder (missing scenes are rendered first)")] = DATA,
+    scenes: Annotated[int, typer.Option("--scenes", min=1, help="generated scenes of 1–6 objects")] = 480,
+    model: Annotated[Path | None, typer.Option("--model", help="model folder (default: the shipped one)")] = None,
+    data_seed: Annotated[int, typer.Option("--data-seed")] = 0,
+    workers: Annotated[int, typer.Option("--workers", min=1, help="render processes")] = 1,
+) -> None:
+    """Fit a model folder's shape prior (shape_prior.json: per-kind visible size) on rig renders with exact
+    masks; `train segmentation` does this after training."""
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    from services.segmentation.dataset import generate_dataset
+    from services.segmentation.store import DEFAULT_MODEL_ID, MODELS_DIR
+
+    command = _command(f"tactex train segmentation-shape --data {data} --scenes {scenes}")
+    generate_dataset(data, scenes, seed=data_seed, workers=workers, command=command)
+    summary = _fit_shape(data, model or MODELS_DIR / DEFAULT_MODEL_ID, command)
+    print(json.dumps(summary["objects"]))
 
 
 def evaluate(

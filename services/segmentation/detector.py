@@ -28,7 +28,8 @@ def detect(backend: SegmentationBackend, rgb: np.ndarray, depth: np.ndarray, lab
            base_T_camera: np.ndarray | None, edge_band_px: int = 5,
            centroid_method: str = DEFAULT_CENTROID) -> list[Detection]:
     """Detections of `labels`, best score first; `centroid_base` is None without extrinsics."""
-    return describe(backend.detect(rgb, depth, labels), depth, camera, base_T_camera, edge_band_px, centroid_method)
+    return describe(backend.detect(rgb, depth, labels, camera), depth, camera, base_T_camera, edge_band_px,
+                    centroid_method)
 
 
 def describe(instances: list[Instance], depth: np.ndarray, camera: Pinhole, base_T_camera: np.ndarray | None,

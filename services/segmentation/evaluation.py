@@ -173,7 +173,7 @@ def run_evaluation(config: EvalConfig) -> list[EvalResult]:
             for name, backend in backends.items():
                 band = settings[name].edge_band_px
                 started = time.perf_counter()
-                instances = backend.detect(frame.rgb, frame.depth, labels)
+                instances = backend.detect(frame.rgb, frame.depth, labels, frame.camera)
                 detections = describe(instances, frame.depth, frame.camera, frame.base_T_camera, band, first)
                 results[name, first].frame_ms.append((time.perf_counter() - started) * 1000)
                 grade(results[name, first], frame, detections)

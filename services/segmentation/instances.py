@@ -3,7 +3,8 @@
 Objects in rig scenes do not overlap, so a connected blob of non-background pixels is one object.
 Components are taken over the foreground rather than per class: a fruit with a few pixels of the wrong
 class would otherwise split into two detections; its label is the class most of its pixels carry, and
-its score the mean probability of that class over the blob (a softmax of the blob's logits only).
+its score the mean probability of that class over the blob (a softmax of the blob's logits only). The
+blob's mean probability of every class is kept too, for `shape_prior.relabel`.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ class Instance:
     label: str
     score: float
     mask: np.ndarray  # H×W bool
+    class_scores: dict[str, float] | None = None  # mean probability of each non-background class over the blob
 
 
 def instances(classes: np.ndarray, logits: np.ndarray | None, names: list[str], min_area_px: int = 30,
@@ -34,15 +36,21 @@ def instances(classes: np.ndarray, logits: np.ndarray | None, names: list[str], 
         votes = np.bincount(classes[mask].ravel(), minlength=len(names))
         votes[background] = 0
         label = int(votes.argmax())
-        score = _mean_probability(logits[:, mask], label) if logits is not None else 1.0
-        out.append(Instance(names[label], score, mask))
+        if logits is None:
+            out.append(Instance(names[label], 1.0, mask))
+            continue
+        probabilities = _mean_probabilities(logits[:, mask])
+        scores = {name: float(p) for c, (name, p) in enumerate(zip(names, probabilities, strict=True))
+                  if c != background}
+        out.append(Instance(names[label], float(probabilities[label]), mask, scores))
     return out
 
 
-def _mean_probability(logits: np.ndarray, label: int) -> float:
-    """Mean softmax probability of `label` over C×N pixel logits."""
+def _mean_probabilities(logits: np.ndarray) -> np.ndarray:
+    """Mean softmax probability of each class (C,) over C×N pixel logits."""
+    logits = logits.astype(np.float64)  # float32 means over ~10⁴ pixels drift in the 6th digit
     shifted = np.exp(logits - logits.max(axis=0, keepdims=True))
-    return float((shifted[label] / shifted.sum(axis=0)).mean())
+    return (shifted / shifted.sum(axis=0)).mean(axis=1)
 
 
 def box_xyxy(mask: np.ndarray) -> tuple[float, float, float, float]:

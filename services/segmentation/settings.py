@@ -26,4 +26,6 @@ class SegmentationSettings(BaseSettings):
     edge_band_px: int = Field(5, ge=1, description="dilation kernel of the Canny edge band whose depth is not trusted")
     centroid_method: Literal["band_filled", "tactex"] = Field(
         DEFAULT_CENTROID, description="band_filled: the band keeps its pixels with inner depth; tactex: it is dropped")
+    shape_prior: bool = Field(True, description="dense backend: weigh each blob's colour label by its measured size "
+                              "(the model folder's shape_prior.json, if it has one)")
     threads: int = Field(1, ge=1, description="torch threads of the dense backend (1 beats 2 on a busy 2-core CPU)")

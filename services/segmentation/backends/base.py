@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from services.segmentation.centroid import Pinhole
 from services.segmentation.instances import Instance
 from services.segmentation.settings import SegmentationSettings
 
@@ -32,8 +33,10 @@ class SegmentationBackend(ABC):
         """Every label this backend can find (a request for any other is refused)."""
 
     @abstractmethod
-    def detect(self, rgb: np.ndarray, depth: np.ndarray, labels: list[str]) -> list[Instance]:
-        """Instances of `labels` (each in `self.labels`) in H×W×3 uint8 RGB with H×W depth in metres."""
+    def detect(self, rgb: np.ndarray, depth: np.ndarray, labels: list[str],
+               camera: Pinhole | None = None) -> list[Instance]:
+        """Instances of `labels` (each in `self.labels`) in H×W×3 uint8 RGB with H×W depth in metres;
+        `camera`, the frame's intrinsics, for a backend that measures objects in metres."""
 
     def close(self) -> None:  # noqa: B027 - optional hook, most backends hold nothing to free
         """Free what the backend holds (models, sessions)."""

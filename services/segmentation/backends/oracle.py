@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from services.segmentation.backends.base import BackendContext, SegmentationBackend
+from services.segmentation.centroid import Pinhole
 from services.segmentation.instances import Instance
 from sim_rig.objects.catalogue import PRODUCE
 
@@ -25,7 +26,8 @@ class OracleBackend(SegmentationBackend):
     def labels(self) -> list[str]:
         return sorted(PRODUCE)
 
-    def detect(self, rgb: np.ndarray, depth: np.ndarray, labels: list[str]) -> list[Instance]:
+    def detect(self, rgb: np.ndarray, depth: np.ndarray, labels: list[str],
+               camera: Pinhole | None = None) -> list[Instance]:
         instance_map, kinds = self.truth()
         out = []
         for k, kind in enumerate(kinds):

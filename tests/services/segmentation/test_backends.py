@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from services.segmentation.backends import BACKENDS, BackendContext, SegmentationBackend, UnknownBackend, make_backend
+from services.segmentation.centroid import Pinhole
 from services.segmentation.instances import Instance
 from services.segmentation.settings import SegmentationSettings
 
@@ -22,7 +23,8 @@ class OneBoxBackend(SegmentationBackend):
     def labels(self) -> list[str]:
         return ["lime"]
 
-    def detect(self, rgb: np.ndarray, depth: np.ndarray, labels: list[str]) -> list[Instance]:
+    def detect(self, rgb: np.ndarray, depth: np.ndarray, labels: list[str],
+               camera: Pinhole | None = None) -> list[Instance]:
         mask = np.zeros(depth.shape, bool)
         mask[10:20, 10:20] = True
         return [Instance("lime", 0.7, mask)] if "lime" in labels else []

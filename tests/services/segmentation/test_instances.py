@@ -34,6 +34,9 @@ def test_a_blob_with_some_wrong_pixels_is_one_instance_with_the_majority_label_a
     lime_where_apple_wins = 1 / (1 + 6 + 1)
     assert found[0].score == pytest.approx(0.9 * 0.8 + lime_where_apple_wins * 0.2)
     assert found[0].mask.sum() == 400
+    scores = found[0].class_scores
+    assert set(scores) == {"apple", "lime"} and scores["lime"] == pytest.approx(found[0].score, rel=1e-5)
+    assert sum(scores.values()) < 1.0  # the background's share is left out
 
 
 def test_argmax_planes_is_numpy_argmax_ties_included() -> None:

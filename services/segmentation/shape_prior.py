@@ -1,0 +1,121 @@
+"""Instance labels from colour and size together.
+
+The dense segmenter names a blob by its pixels' class votes: colour and local texture. Some kinds share a
+colour and differ only in size and shape — an unripe tomato and an unripe lemon are the same green, but the
+lemon is 70–85 mm long and the tomato round. A `ShapePrior` holds, per class, the spread of the visible
+surface's three principal extents (mm, from the median depth), fit on training renders with exact masks.
+`relabel` weighs each candidate class's colour probability by how well the blob's extents fit that class.
+
+Shape only chooses among the classes colour already finds plausible (mean probability ≥ `min_colour`), so a
+blob whose size fits no class (two touching fruit read as one) keeps its colour label, and a kind the
+network does not see in the blob is never invented.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from services.segmentation.centroid import Pinhole, inner_points
+from services.segmentation.instances import Instance
+
+SHAPE_PRIOR = "shape_prior.json"  # beside weights.pt and card.json in a model folder
+EXTENT_PERCENTILES = (2, 98)  # robust to depth noise at the rim
+MIN_POINTS = 30
+# A blob farther than this (squared Mahalanobis distance; χ² with 3 degrees of freedom at p = 0.001) from
+# every candidate class fits none of them: two touching fruit read as one blob, say. Shape then has no say.
+OUTLIER_DISTANCE2 = 16.3
+SIGMA_FLOOR = 0.03  # log-extent: no class is trusted closer than ±3 % (calibration and depth error)
+
+
+def extents_mm(points: np.ndarray) -> np.ndarray | None:
+    """The three principal extents (longest first, mm) of N×3 camera-frame points (m); None for too few points.
+
+    Rotation-invariant: the same object gives the same extents wherever the camera stands, apart from which
+    part of it is visible."""
+    if len(points) < MIN_POINTS:
+        return None
+    centred = points - points.mean(axis=0)
+    axes = np.linalg.svd(centred, full_matrices=False)[2]
+    lo, hi = np.percentile(centred @ axes.T, EXTENT_PERCENTILES, axis=0)
+    return np.maximum((hi - lo) * 1000.0, 1.0)
+
+
+def instance_extents(mask: np.ndarray, depth: np.ndarray, camera: Pinhole, band_px: int = 5) -> np.ndarray | None:
+    """`extents_mm` of the instance's inner-mask points with depth (the edge band's mixed depth left out)."""
+    found = inner_points(mask, depth, camera, band_px)
+    return None if found is None else extents_mm(found[2])
+
+
+@dataclass(frozen=True)
+class ShapePrior:
+    """Per class: mean and covariance of log(extents in mm). A full covariance, because size moves the three
+    extents together: a small tomato is as round as a large one, and the roundness is what tells it from a
+    lemon (a diagonal fit took a 47 mm tomato for a short lemon)."""
+
+    mean: dict[str, tuple[float, ...]]
+    cov: dict[str, tuple[tuple[float, ...], ...]]
+    min_colour: float = 0.05
+
+    @classmethod
+    def fit(cls, samples: dict[str, list[np.ndarray]], min_samples: int = 10) -> ShapePrior:
+        """From measured extents per class; classes with fewer than `min_samples` are left out (no opinion)."""
+        mean, cov = {}, {}
+        for label, rows in sorted(samples.items()):
+            if len(rows) < min_samples:
+                continue
+            logs = np.log(np.stack(rows))
+            spread = np.cov(logs, rowvar=False) + SIGMA_FLOOR**2 * np.eye(logs.shape[1])
+            mean[label] = tuple(float(v) for v in logs.mean(axis=0))
+            cov[label] = tuple(tuple(float(v) for v in row) for row in spread)
+        return cls(mean, cov)
+
+    def distance2(self, label: str, extents: np.ndarray) -> float:
+        """Squared Mahalanobis distance of log(extents) from `label`'s mean (a class the prior knows)."""
+        offset = np.log(extents) - np.array(self.mean[label])
+        return float(offset @ np.linalg.solve(np.array(self.cov[label]), offset))
+
+    def log_likelihood(self, label: str, extents: np.ndarray) -> float | None:
+        """Gaussian log-density of log(extents) under `label`; None for a class the prior has no data on."""
+        if label not in self.mean:
+            return None
+        return -0.5 * self.distance2(label, extents) - 0.5 * float(np.linalg.slogdet(np.array(self.cov[label]))[1])
+
+    def save(self, folder: Path) -> None:
+        (folder / SHAPE_PRIOR).write_text(json.dumps({"mean": self.mean, "cov": self.cov,
+                                                      "min_colour": self.min_colour}, indent=2) + "\n")
+
+    @classmethod
+    def load(cls, folder: Path) -> ShapePrior | None:
+        """The folder's prior, or None when it has none (the backend then names blobs by colour alone)."""
+        path = folder / SHAPE_PRIOR
+        if not path.is_file():
+            return None
+        data = json.loads(path.read_text())
+        return cls({k: tuple(v) for k, v in data["mean"].items()},
+                   {k: tuple(tuple(row) for row in v) for k, v in data["cov"].items()},
+                   float(data.get("min_colour", 0.05)))
+
+
+def relabel(instance: Instance, extents: np.ndarray | None, prior: ShapePrior) -> Instance:
+    """The instance with the label that best explains its colour and size, scored by that label's posterior
+    over the candidates. Unchanged without class probabilities, without extents, or with fewer than two
+    candidates the prior knows."""
+    if instance.class_scores is None or extents is None:
+        return instance
+    candidates = {label: p for label, p in instance.class_scores.items() if p >= prior.min_colour}
+    shape = {label: prior.log_likelihood(label, extents) for label in candidates}
+    known = {label: ll for label, ll in shape.items() if ll is not None}
+    if len(known) < 2 or instance.label not in known:  # nothing to weigh, or no size on record for the vote
+        return instance
+    if min(prior.distance2(label, extents) for label in known) > OUTLIER_DISTANCE2:  # fits no candidate
+        return instance
+    labels = list(known)
+    logits = np.array([np.log(candidates[k]) + known[k] for k in labels])
+    posterior = np.exp(logits - logits.max())
+    posterior /= posterior.sum()
+    best = int(posterior.argmax())
+    return replace(instance, label=labels[best], score=float(posterior[best]))
