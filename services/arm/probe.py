@@ -78,13 +78,18 @@ class Prober:
                              duration_s=motion.driver.now() - started)
 
     async def _search(self, command: Probe, limit: float) -> tuple[float, Pose]:
-        """Fast down to just above the target, then search steps until the contact state says contact or the
-        wrist force passes `contact_force_n` (each step is a guarded move: it halts where the force trips)."""
+        """Fast down to just above the target (at transit speed to `descent_slow_m` above the search start, then
+        at descent speed), then search steps until the contact state says contact or the wrist force passes
+        `contact_force_n` (each step is a guarded move: it halts where the force trips). A force over that
+        on the transit-speed part fails the probe: the object is far taller than where it was aimed."""
         s, motion = self.settings, self.motion
         above = s.search_above_m if command.search_above_m is None else command.search_above_m
         z = command.target.z + min(above, self.hover_height(command))
         start = z
         bottom = self._bottom(command)
+        if motion.tcp().position.z - z > s.descent_slow_m + 1e-4:  # most of the way down at transit speed
+            await motion.go(self._at(command, z + s.descent_slow_m), s.transit_speed_mps, tool_down=True,
+                            max_force_n=min(s.contact_force_n, limit))
         speed = s.descent_speed_mps
         while True:
             try:

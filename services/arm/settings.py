@@ -30,6 +30,8 @@ class ArmSettings(BaseSettings):
     transit_speed_mps: float = Field(0.25, gt=0, description="probe: to the hover point, down to the search, retract")
     descent_speed_mps: float = Field(0.05, gt=0, description="probe: hover down to the search start (guarded: an "
                                                            "object taller than expected stops it)")
+    descent_slow_m: float = Field(0.02, ge=0, description="probe: only the last this-much of the descent to the "
+                                  "search start is at descent speed; above it the tool moves at transit speed")
     search_speed_mps: float = Field(0.02, gt=0, description="probe: 1 mm search steps")
     press_speed_mps: float = Field(0.01, gt=0, description="probe: 0.25 mm press steps")
     max_delta_m: float = Field(0.02, gt=0, description="largest translation of one delta step")
