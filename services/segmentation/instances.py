@@ -28,22 +28,21 @@ def instances(classes: np.ndarray, logits: np.ndarray | None, names: list[str], 
     """Instances from a class map (H×W ints into `names`) and optional C×H×W class logits (no logits: score 1)."""
     foreground = (classes != background).astype(np.uint8)
     count, components, stats, _ = cv2.connectedComponentsWithStats(foreground, connectivity=8)
-    out = []
-    for index in range(1, count):
-        if stats[index, cv2.CC_STAT_AREA] < min_area_px:
-            continue  # specks: not an object a probe could touch
-        mask = components == index
-        votes = np.bincount(classes[mask].ravel(), minlength=len(names))
-        votes[background] = 0
-        label = int(votes.argmax())
-        if logits is None:
-            out.append(Instance(names[label], 1.0, mask))
-            continue
-        probabilities = _mean_probabilities(logits[:, mask])
-        scores = {name: float(p) for c, (name, p) in enumerate(zip(names, probabilities, strict=True))
-                  if c != background}
-        out.append(Instance(names[label], float(probabilities[label]), mask, scores))
-    return out
+    return [instance_of(components == index, classes, logits, names, background) for index in range(1, count)
+            if stats[index, cv2.CC_STAT_AREA] >= min_area_px]  # smaller: specks, not objects a probe could touch
+
+
+def instance_of(mask: np.ndarray, classes: np.ndarray, logits: np.ndarray | None, names: list[str],
+                background: int = 0) -> Instance:
+    """The instance `mask` covers: its pixels' majority class, that class's mean probability, every class's."""
+    votes = np.bincount(classes[mask].ravel(), minlength=len(names))
+    votes[background] = 0
+    label = int(votes.argmax())
+    if logits is None:
+        return Instance(names[label], 1.0, mask)
+    probabilities = _mean_probabilities(logits[:, mask])
+    scores = {name: float(p) for c, (name, p) in enumerate(zip(names, probabilities, strict=True)) if c != background}
+    return Instance(names[label], float(probabilities[label]), mask, scores)
 
 
 def _mean_probabilities(logits: np.ndarray) -> np.ndarray:

@@ -27,5 +27,5 @@ class SegmentationSettings(BaseSettings):
     centroid_method: Literal["band_filled", "tactex"] = Field(
         DEFAULT_CENTROID, description="band_filled: the band keeps its pixels with inner depth; tactex: it is dropped")
     shape_prior: bool = Field(True, description="dense backend: weigh each blob's colour label by its measured size "
-                              "(the model folder's shape_prior.json, if it has one)")
+                              "and split touching objects (the model folder's shape_prior.json, if it has one)")
     threads: int = Field(1, ge=1, description="torch threads of the dense backend (1 beats 2 on a busy 2-core CPU)")

@@ -100,22 +100,30 @@ class ShapePrior:
                    float(data.get("min_colour", 0.05)))
 
 
+def _known_candidates(instance: Instance, prior: ShapePrior) -> list[str]:
+    """The classes colour finds plausible for the instance and the prior has a size for."""
+    scores = instance.class_scores or {}
+    return [label for label, p in scores.items() if p >= prior.min_colour and label in prior.mean]
+
+
+def fits_none(instance: Instance, extents: np.ndarray | None, prior: ShapePrior) -> bool:
+    """True when the blob's size fits none of the candidate classes the prior knows (two touching fruit read
+    as one blob, say); False without extents or known candidates."""
+    known = _known_candidates(instance, prior)
+    return extents is not None and bool(known) and min(prior.distance2(k, extents) for k in known) > OUTLIER_DISTANCE2
+
+
 def relabel(instance: Instance, extents: np.ndarray | None, prior: ShapePrior) -> Instance:
     """The instance with the label that best explains its colour and size, scored by that label's posterior
-    over the candidates. Unchanged without class probabilities, without extents, or with fewer than two
-    candidates the prior knows."""
+    over the candidates. Unchanged without class probabilities or extents, with fewer than two candidates the prior
+    knows, when the colour vote's class has no size on record, or when the blob's size fits no candidate."""
     if instance.class_scores is None or extents is None:
         return instance
-    candidates = {label: p for label, p in instance.class_scores.items() if p >= prior.min_colour}
-    shape = {label: prior.log_likelihood(label, extents) for label in candidates}
-    known = {label: ll for label, ll in shape.items() if ll is not None}
-    if len(known) < 2 or instance.label not in known:  # nothing to weigh, or no size on record for the vote
+    known = _known_candidates(instance, prior)
+    if len(known) < 2 or instance.label not in known or fits_none(instance, extents, prior):
         return instance
-    if min(prior.distance2(label, extents) for label in known) > OUTLIER_DISTANCE2:  # fits no candidate
-        return instance
-    labels = list(known)
-    logits = np.array([np.log(candidates[k]) + known[k] for k in labels])
+    logits = np.array([np.log(instance.class_scores[k]) + prior.log_likelihood(k, extents) for k in known])
     posterior = np.exp(logits - logits.max())
     posterior /= posterior.sum()
     best = int(posterior.argmax())
-    return replace(instance, label=labels[best], score=float(posterior[best]))
+    return replace(instance, label=known[best], score=float(posterior[best]))

@@ -1,5 +1,6 @@
 """The default backend: the rig-trained U-Net, per-pixel classes → connected components, each named by its
-colour votes and, where the model folder has a shape prior and the frame its intrinsics, by its size too."""
+colour votes and, where the model folder has a shape prior and the frame its intrinsics, by its size too (a
+blob no kind is the size of is split where it can be: touching fruit)."""
 
 from __future__ import annotations
 
@@ -9,9 +10,10 @@ import torch
 from services.segmentation.backends.base import BackendContext, SegmentationBackend
 from services.segmentation.centroid import Pinhole
 from services.segmentation.inference import predict_classes
-from services.segmentation.instances import Instance, instances
+from services.segmentation.instances import Instance, instance_of, instances
 from services.segmentation.labels import BACKGROUND
-from services.segmentation.shape_prior import ShapePrior, instance_extents, relabel
+from services.segmentation.shape_prior import ShapePrior, fits_none, instance_extents, relabel
+from services.segmentation.split import split_touching
 from services.segmentation.store import load_model
 
 
@@ -32,9 +34,22 @@ class DenseBackend(SegmentationBackend):
     def detect(self, rgb: np.ndarray, depth: np.ndarray, labels: list[str],
                camera: Pinhole | None = None) -> list[Instance]:
         classes, logits = predict_classes(self.loaded.network, rgb, depth)
-        found = instances(classes, logits, self.loaded.classes, self.min_area_px,
-                          background=self.loaded.classes.index(BACKGROUND))
+        background = self.loaded.classes.index(BACKGROUND)
+        found = instances(classes, logits, self.loaded.classes, self.min_area_px, background=background)
         if self.shape_prior is not None and camera is not None:
             prior = self.shape_prior
-            found = [relabel(i, instance_extents(i.mask, depth, camera, self.edge_band_px), prior) for i in found]
+
+            def sized(instance: Instance) -> tuple[Instance, np.ndarray | None]:
+                return instance, instance_extents(instance.mask, depth, camera, self.edge_band_px)
+
+            refined = []
+            for instance, extents in map(sized, found):
+                if fits_none(instance, extents, prior):  # touching objects? keep a cut only where every piece fits
+                    pieces = [sized(instance_of(piece, classes, logits, self.loaded.classes, background))
+                              for piece in split_touching(instance.mask, self.min_area_px)]
+                    if len(pieces) > 1 and not any(fits_none(p, e, prior) for p, e in pieces):
+                        refined += [relabel(p, e, prior) for p, e in pieces]
+                        continue
+                refined.append(relabel(instance, extents, prior))
+            found = refined
         return [i for i in found if i.label in labels and i.score >= self.min_score]

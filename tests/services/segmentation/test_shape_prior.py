@@ -7,7 +7,7 @@ import pytest
 
 from services.segmentation.centroid import Pinhole
 from services.segmentation.instances import Instance
-from services.segmentation.shape_prior import ShapePrior, extents_mm, instance_extents, relabel
+from services.segmentation.shape_prior import ShapePrior, extents_mm, fits_none, instance_extents, relabel
 
 CAMERA = Pinhole(600.0, 600.0, 320.0, 240.0)
 
@@ -85,3 +85,10 @@ def test_shape_cannot_pick_a_class_the_colour_does_not_see_or_the_prior_does_not
     unchanged = _instance("lemon", None)
     assert relabel(unchanged, round_blob, PRIOR) is unchanged
     assert relabel(_instance("lemon", {"lemon": 0.7, "tomato": 0.25}), None, PRIOR).label == "lemon"
+
+
+def test_fits_none_only_when_no_known_candidate_is_the_blobs_size() -> None:
+    assert fits_none(_instance("lemon", {"lemon": 0.5, "tomato": 0.4}), np.array([110.0, 52, 18]), PRIOR)
+    assert not fits_none(_instance("lemon", {"lemon": 0.5, "tomato": 0.4}), np.array([58.0, 43, 15]), PRIOR)
+    assert not fits_none(_instance("kiwi", {"kiwi": 0.9}), np.array([110.0, 52, 18]), PRIOR)  # no size on record
+    assert not fits_none(_instance("lemon", {"lemon": 0.5}), None, PRIOR)
