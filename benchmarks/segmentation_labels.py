@@ -61,7 +61,7 @@ def main() -> None:
                "min_named_per_kind": {arm: round(min(named[arm][k] / total[k] for k in kinds), 4) for arm in ARMS},
                "missed": {arm: confusions[arm] for arm in ARMS}}
     notes = "Missed or misnamed: " + "; ".join(f"**{arm}**: {', '.join(c) or 'none'}" for arm, c in confusions.items())
-    reports.save("segmentation_labels", rows, figures, notes + "\n\n" + __doc__.split("\n\n")[1].replace("\n", " "))
+    reports.save("segmentation_labels", rows, figures, notes + "\n\n" + __doc__.split("\n\n")[2].replace("\n", " "))
     print(reports.format_table(rows))
     print(notes)
     print(json.dumps(figures))
