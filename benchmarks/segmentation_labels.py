@@ -4,8 +4,8 @@
 
 An object counts as named when the detection overlapping it most (IoU ≥ 0.5) carries its kind and passes
 the service's score threshold. Both arms run on the same frames; the prior is the model folder's
-`shape_prior.json` (`tactex train segmentation-shape`), and with it the split of touching objects. Seed 10 by default: the scenes
-`benchmarks.segmentation` grades (seed 9) were looked at while the prior was designed.
+`shape_prior.json` (`tactex train segmentation-shape`), and with it the split of touching objects. Seed 10
+by default: the scenes `benchmarks.segmentation` grades (seed 9) were looked at while the prior was designed.
 Readable table, then the figures as one JSON object on the last line.
 """
 
