@@ -15,6 +15,8 @@ class HardnessRequest(Message):
 
 class HardnessResult(Message):
     shore00: float = Field(description="estimated Shore 00 hardness")
-    uncertainty: float = Field(ge=0.0, description="one standard deviation, Shore 00")
+    uncertainty: float = Field(ge=0.0, description="one standard deviation of the MC-dropout draws, Shore 00: the "
+                               "model's own doubt, not its error (the shipped model says ~1 where its RMSE on "
+                               "held-out rig presses is ~4.6; see its model card)")
     model_id: str
     inference_ms: float = Field(0.0, ge=0.0)
