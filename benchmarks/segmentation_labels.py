@@ -38,9 +38,9 @@ def main() -> None:
     total: Counter[str] = Counter()
     named: dict[str, Counter[str]] = {arm: Counter() for arm in ARMS}
     confusions: dict[str, list[str]] = {arm: [] for arm in ARMS}
-    labels = sorted(PRODUCE)
+    labels, depth_frames = sorted(PRODUCE), SegmentationSettings().depth_frames
     for index in range(args.scenes):
-        frame = render_frame(args.seed, index, SegmentationSettings().depth_frames)
+        frame = render_frame(args.seed, index, depth_frames)
         found = {arm: b.detect(frame.rgb, frame.depth, labels, frame.camera) for arm, b in backends.items()}
         for k, kind in enumerate(frame.kinds):
             total[kind] += 1

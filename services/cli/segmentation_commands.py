@@ -55,7 +55,7 @@ def train(
     folder = out or MODELS_DIR / DEFAULT_MODEL_ID
     card = run(data, folder, config, command=command, data_card=data_card, init=init)
     _fit_shape(data, folder, command)
-    print(json.dumps({"out": str(out or MODELS_DIR / DEFAULT_MODEL_ID), **card["validation"],
+    print(json.dumps({"out": str(folder), **card["validation"],
                       "seconds": card["train"]["seconds"]}))
 
 

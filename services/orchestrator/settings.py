@@ -18,7 +18,7 @@ class OrchestratorSettings(BaseSettings):
     probe_timeout_s: float = Field(120.0, gt=0, description="one probe, wall time (a loaded machine slows the rig)")
     # The detected top is the median of the points within 4 mm of the highest, and the gel reports contact only
     # once pressed in: on Sc1-Sc4 (benchmarks.scenarios, debug log) contact came 0.2-3 mm *below* the top, so
-    # from 12 mm up the first ~10 search steps met only air. A top misjudged by more than 5 mm still ends the
+    # from 12 mm up the first ~12 search steps met only air. A top misjudged by more than 5 mm still ends the
     # guarded descent before the search at `contact_force_n`, as a taller object than expected does.
     probe_search_above_m: float = Field(0.005, ge=0, le=0.1, description="the probe's search starts this far above "
                                         "the detection's top (the arm's default, 30 mm, is for a target of unknown "

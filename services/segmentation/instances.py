@@ -1,6 +1,7 @@
 """Per-pixel classes → object instances: connected components of the foreground, one label each.
 
-Objects in rig scenes do not overlap, so a connected blob of non-background pixels is one object.
+Objects in rig scenes do not overlap, so a connected blob of non-background pixels is one object, unless two
+touch (the dense backend then splits the blob, `split.py`).
 Components are taken over the foreground rather than per class: a fruit with a few pixels of the wrong
 class would otherwise split into two detections; its label is the class most of its pixels carry, and
 its score the mean probability of that class over the blob (a softmax of the blob's logits only). The
