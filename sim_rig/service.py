@@ -28,6 +28,7 @@ from sim_rig.arm_service import ArmService
 from sim_rig.rig import Rig, due
 from sim_rig.segmentation import TruthMasksResponder
 from sim_rig.settings import RigSettings
+from sim_rig.settle import SettleWatch
 
 
 async def main(node: Node, settings: RigSettings | None = None) -> None:
@@ -57,24 +58,28 @@ async def main(node: Node, settings: RigSettings | None = None) -> None:
                                           "mode": settings.mode, "rtf": round(rig.real_time_factor(), 2)}))
     last: dict[str, float | None] = dict.fromkeys(["camera", "clock", "truth", "scale", "arm", "tactile", "wrench"])
     world = rig.world
+    settle = SettleWatch(settings.still_rad_s)
+    settle_frames = settings.tactile_hz_moving < settings.tactile_hz  # a slowed stream catches up on settling
     while True:
         if rig.world is not world:  # a scene was loaded: streams start over on the new clock
-            world, last = rig.world, dict.fromkeys(last)
+            world, last, settle = rig.world, dict.fromkeys(last), SettleWatch(settings.still_rad_s)
         world.step(settings.control_dt_s)
         now = world.time
         arm.after_tick()
-        moving = world.arm is not None and not world.arm.controller.done  # fast mode slows the frames then
-        travelling = moving and world.arm.tcp_speed_mps() > settings.travel_speed_mps  # ... the gel's only then
-        camera_hz = settings.camera_hz_moving if moving else settings.camera_hz
-        tactile_hz = settings.tactile_hz_moving if travelling else settings.tactile_hz
+        moving = world.arm is not None and not world.arm.controller.done  # fast mode slows the camera then
+        just_settled = False
         if world.arm is not None:
             if due(now, last["arm"], settings.arm_hz):
-                arm_state.put(arm.state(rig.stamp("base")))
+                state = arm.state(rig.stamp("base"))
+                arm_state.put(state)
+                just_settled = settle.sample(state.joints.velocity)
                 last["arm"] = now
             if world.tactile is not None and due(now, last["wrench"], settings.arm_hz):  # the pad's wrench
                 wrench.put(arm.wrench(rig.stamp(settings.wrench_sensor), settings.wrench_sensor))
                 last["wrench"] = now
-        if world.tactile is not None and due(now, last["tactile"], tactile_hz):
+        camera_hz = settings.camera_hz_moving if moving else settings.camera_hz
+        tactile_hz = settings.tactile_hz if settle.settled else settings.tactile_hz_moving
+        if world.tactile is not None and ((settle_frames and just_settled) or due(now, last["tactile"], tactile_hz)):
             tactile.put(arm.tactile(rig.stamp(settings.tactile_sensor), settings.tactile_sensor))
             last["tactile"] = now
         if world.audio is not None:  # every tick: audio is a continuous stream

@@ -32,17 +32,19 @@ class RigSettings(BaseSettings):
     # While the arm moves, nothing in TactEx looks (segmentation captures with the arm home, the probe
     # takes its frames once a step has settled), yet the camera's renders are ~3/4 of the rig's wall time
     # and every frame is decoded again downstream. Fast mode, which is for throughput, slows both streams
-    # during moves; each returns to its full rate on the first tick after the arm stops. The gel's stream
-    # slows only while the pad travels: the probe's search and press steps are moves too, and each waits for
-    # the next frame after it settles — at 5 Hz that held a press step 0.4 s against the dataset's 0.23 s,
-    # and lying strawberries crept out from under the pad.
+    # during moves. The camera returns to its full rate on the first tick after the controller ends the
+    # move. The gel's stream follows the joints instead (pressed into an object the controller ends a move
+    # only after its 1.5 s settle timeout): slowed until they are at rest on two arm-state samples in a row,
+    # the rule the sim arm driver ends a move by, then one frame on that very sample, so the probe's wait
+    # for a frame taken after settling costs nothing (at 5 Hz without it a press step held 0.4 s against
+    # the dataset's 0.23 s, and lying strawberries crept out from under the pad), then the full rate.
     camera_hz_moving: float | None = Field(None, gt=0, description="camera rate while the arm moves; unset: "
                                            "camera_hz in realtime mode, 2 in fast mode")
-    tactile_hz_moving: float | None = Field(None, gt=0, description="tactile rate while the arm moves; unset: "
-                                            "tactile_hz in realtime mode, 5 in fast mode")
-    travel_speed_mps: float = Field(0.03, gt=0, description="the tactile stream keeps its full rate while the "
-                                    "tool moves slower than this (the probe's 0.02 m/s search and 0.01 m/s "
-                                    "press steps)")
+    tactile_hz_moving: float | None = Field(None, gt=0, description="tactile rate until the arm settles; "
+                                            "unset: tactile_hz in realtime mode, 5 in fast mode")
+    still_rad_s: float = Field(2e-3, gt=0, description="joints slower than this count as at rest (as "
+                               "TACTEX_ARM_SIM_STILL_RAD_S: the gel's settling frame lands where the driver's "
+                               "wait ends)")
 
     @model_validator(mode="after")
     def _rates_while_moving(self) -> RigSettings:

@@ -96,27 +96,32 @@ async def test_fast_mode_renders_the_camera_slowly_while_the_arm_moves(rig: None
     assert len(after) >= 10  # 30 Hz (every 5th tick of 8 ms: 25 Hz) once the arm is still
 
 
-async def test_fast_mode_slows_the_gel_only_while_the_tool_travels(rig: None, node: Node) -> None:
-    """5 Hz (simulated) while the pad crosses the table; the full rate during a press-speed step, whose
-    settled frame the probe waits for."""
+async def test_fast_mode_slows_the_gel_until_the_arm_settles_then_sends_the_settling_frame(rig: None,
+                                                                                            node: Node) -> None:
+    """5 Hz (simulated) while the joints move, at a press step's speed too; one frame stamped like the
+    second at-rest state (where the sim arm driver ends its wait), then the full rate."""
     frames = node.subscribe(RIG_TACTILE, sensor="gelsight", capacity=1000)
     states = node.subscribe(RIG_ARM_STATE, arm="main", capacity=1000)
     await asyncio.wait_for(frames.recv(), 10)
     await asyncio.wait_for(states.recv(), 10)
-    rates = {}
-    for name, z, speed in (("travel", 0.25, 0.08), ("press step", 0.24, 0.01)):
+    for z, speed in ((0.25, 0.08), (0.24, 0.01)):  # a move across the table, then a slow press-speed step
         _drain(frames)
         _drain(states)
         moved = await node.call(RIG_ARM_MOVE, RigArmMove(pose=above(0.30, 0.10, z), tool_down=True, speed_mps=speed),
                                 arm="main")
         assert moved.completed and moved.duration_s > 0.9
         await asyncio.sleep(0.3)
-        start = min(s.stamp.t for s in _drain(states) if s.moving)
-        window = (start + 0.3, start + 0.8)  # cruising in both moves
-        stamps = [f.stamp.t for f in _drain(frames) if window[0] < f.stamp.t < window[1]]
-        rates[name] = len(stamps) / (window[1] - window[0])
-    assert rates["travel"] <= 5.0 * 1.5
-    assert rates["press step"] >= 20.0  # 30 Hz asked, every 5th tick of 8 ms: 25 Hz
+        sampled = _drain(states)
+        stamps = [f.stamp.t for f in _drain(frames)]
+        start = min(s.stamp.t for s in sampled if s.moving)
+        window = (start + 0.3, start + 0.8)  # cruising
+        assert len([t for t in stamps if window[0] < t < window[1]]) / (window[1] - window[0]) <= 5.0 * 1.5
+        resting = [max(abs(v) for v in s.joints.velocity) < 2e-3 for s in sampled]
+        settled = next(s.stamp.t for i, s in enumerate(sampled)
+                       if s.stamp.t > window[1] and resting[i] and resting[i - 1])
+        assert settled in stamps  # the probe's "first frame at or after settling" is there at once
+        after = [t for t in stamps if settled < t <= settled + 0.5]
+        assert len(after) >= 10  # 30 Hz (every 5th tick of 8 ms: 25 Hz) once settled
 
 
 def _drain(sub):  # noqa: ANN001, ANN202 - any subscriber, its messages
