@@ -57,6 +57,7 @@ class TactileDevice:
         self.config = config or default_config()
         self.sim = GelSightSim(self.config, seed)
         self.site = model.site(ARM_PREFIX + GEL_SITE).id
+        self.pad = model.geom(ARM_PREFIX + GEL_PAD_GEOM).id
         # Rays on a quarter-resolution grid (0.23 mm pitch): the gel smooths over ~1.5 mm, `press`
         # resamples, and the image matches a full-resolution cast to within the camera noise, at a
         # quarter of the cost (ray casts into meshes dominate a frame: ~5 ms here against ~20 ms).
@@ -71,6 +72,8 @@ class TactileDevice:
         return self.gap.gap_mm(self.data, self.data.site_xpos[self.site], self.data.site_xmat[self.site].reshape(3, 3))
 
     def frame(self) -> TactilePress:
+        if not self.pad_in_contact():  # nothing can dent the gel: skip the ray casts (half of a frame's cost)
+            return self.sim.unloaded(RIGID_SHORE00)
         gap = self.gap_mm()
         touched = self.gap.geom_at_min()
         shore00 = float(self._geom_shore[touched]) if touched >= 0 else RIGID_SHORE00
@@ -78,6 +81,12 @@ class TactileDevice:
 
     def reference(self) -> np.ndarray:
         return self.sim.reference()
+
+    def pad_in_contact(self) -> bool:
+        """Whether the last physics step found the pad's box meeting anything. Its front face is the gel and it
+        spans the sensing area, so without such a contact no surface lies behind the gel plane there, and the
+        gap map has no interpenetration (the hull a mesh collides with holds the mesh the rays hit)."""
+        return bool(np.any(self.data.contact.geom[: self.data.ncon] == self.pad))
 
 
 def pad_wrench(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:

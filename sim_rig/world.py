@@ -80,7 +80,8 @@ def build_spec(scene: Scene) -> mujoco.MjSpec:
     for obj in scene.objects:
         add_object(spec, obj)
     if scene.arm == "ufactory_850" and scene.arm_tool == "gelsight":
-        _add_pad_pairs(spec, [obj.name for obj in scene.objects])
+        _add_pad_pairs(spec, [obj.name for obj in scene.objects], fixed=["table"] + (["scale_platform"] if scene.scale
+                                                                                  else []))
     return spec
 
 
@@ -102,11 +103,13 @@ def pad_timeconst(mass_kg: float) -> float:
     return max(PAD_MIN_TIMECONST_S, timeconst * math.sqrt(mass_kg / reference_kg))
 
 
-def _add_pad_pairs(spec: mujoco.MjSpec, objects: list[str]) -> None:
+def _add_pad_pairs(spec: mujoco.MjSpec, objects: list[str], fixed: list[str]) -> None:
+    """One pair per object and per fixed geom the pad can reach (the table, a scale's platform): the
+    GelSight's no-contact shortcut (`TactileDevice.pad_in_contact`) relies on the list being complete."""
     pad = spec.geom(ARM_PREFIX + GEL_PAD_GEOM)
     pad.contype, pad.conaffinity = 0, 0  # no dynamic contacts: the pairs below are the pad's only ones
     slide, spin, roll = pad.friction  # the gel class's own friction and impedance (the robot's XML)
-    for name, other in [("table", "table"), *((o, f"{o}_geom") for o in objects)]:
+    for name, other in [*((g, g) for g in fixed), *((o, f"{o}_geom") for o in objects)]:
         spec.add_pair(name=f"pad_{name}", geomname1=pad.name, geomname2=other, condim=pad.condim,
                       friction=[slide, slide, spin, roll, roll], solimp=list(pad.solimp),
                       solref=[PAD_TABLE_TIMECONST_S, 1.0])
@@ -116,7 +119,7 @@ def _tune_pad_pairs(model: mujoco.MjModel) -> None:
     """Set each object pair's time constant from the mass the compiled model gives the object."""
     for i in range(model.npair):
         name = model.pair(i).name.removeprefix("pad_")  # the compiler may swap a pair's geoms: go by name
-        if name != "table":
+        if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name) >= 0:  # an object (fixed geoms keep theirs)
             model.pair_solref[i] = [pad_timeconst(float(model.body(name).mass[0])), 1.0]
 
 

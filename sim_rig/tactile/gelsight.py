@@ -87,6 +87,7 @@ class GelSightSim:
         # reused per-frame buffers (see optics' note on page faults)
         self._canvas = np.empty((h, w, 3), np.float32)
         self._shade_up = np.empty((h, w, 3), np.float32)
+        self._rest: np.ndarray | None = None
 
     # -- geometry -------------------------------------------------------------------------------
     def _mm_to_output_px(self, xy_mm: np.ndarray) -> np.ndarray:
@@ -102,9 +103,26 @@ class GelSightSim:
     # -- frames ---------------------------------------------------------------------------------
     def reference(self) -> np.ndarray:
         """An unloaded frame (output_shape×3 uint8 RGB), with fresh noise."""
-        np.copyto(self._canvas, self._background)
-        self._painter.paint(self._canvas, self._rest_px)
+        np.copyto(self._canvas, self._rest_canvas())
         return self._finish()
+
+    def _rest_canvas(self) -> np.ndarray:
+        """The unloaded gel before noise (background and markers at rest), painted once: frames of a pad in air
+        are most of a probe's, and painting 63 markers cost as much as the rest of such a frame."""
+        if self._rest is None:
+            self._rest = self._background.copy()
+            self._painter.paint(self._rest, self._rest_px)
+        return self._rest
+
+    def unloaded(self, shore00: float) -> TactilePress:
+        """What `press` gives when nothing interpenetrates the gel, without its physics (all of it is zero then)."""
+        cfg = self.config
+        np.copyto(self._canvas, self._rest_canvas())
+        return TactilePress(image=self._finish(), markers_px=self._rest_px.copy(),
+                            marker_displacement_px=np.zeros_like(self._rest_px),
+                            gel_depth_mm=np.zeros(cfg.native_shape, np.float32), force_n=0.0,
+                            gel_share=gel_share(cfg.gel_young_mpa, shore00, gel_poisson=cfg.gel_poisson),
+                            max_interpenetration_mm=0.0, saturated=False)
 
     def press(self, gap_mm: np.ndarray, shore00: float, shear_mm: tuple[float, float] = (0.0, 0.0)) -> TactilePress:
         """Frame of the gel pressed against an object of the given Shore 00 hardness.
@@ -113,12 +131,17 @@ class GelSightSim:
         interpenetration is resampled). `shear_mm` moves the markers in contact sideways (x, y in
         mm), as sliding does.
         """
-        cfg = self.config
         gap = np.asarray(gap_mm, dtype=np.float32)
         if gap.ndim != 2 or min(gap.shape) < 2:
             raise ValueError(f"gap map must be a 2-D grid over the sensing area, got shape {gap.shape}")
         with np.errstate(invalid="ignore"):
             delta = np.where(gap < 0.0, -gap, np.float32(0.0))  # NaN and +inf: no contact
+        if not delta.any():
+            return self.unloaded(shore00)
+        return self._loaded(delta, shore00, shear_mm)
+
+    def _loaded(self, delta: np.ndarray, shore00: float, shear_mm: tuple[float, float]) -> TactilePress:
+        cfg = self.config
         share = gel_share(cfg.gel_young_mpa, shore00, gel_poisson=cfg.gel_poisson)
         pixel_area = cfg.sensing_mm[0] * cfg.sensing_mm[1] / delta.size
         force = hertz_force_n(delta, pixel_area,

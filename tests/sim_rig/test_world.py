@@ -159,3 +159,29 @@ def test_the_pad_sinks_in_as_commanded_at_a_few_newtons(kind: str) -> None:
         force.append(_pad_force_n(world))
     assert overlap[1] - overlap[0] > 1.4, overlap  # ≥ 70 %: the arm takes up the rest
     assert 0.5 < force[1] < 8.0, force
+
+
+def test_the_gel_shortcut_without_a_pad_contact_renders_what_the_ray_casts_give() -> None:
+    """Descending onto a lime in 0.5 mm steps: frames from `TactileDevice.frame` (which skips the ray casts
+    while the pad's box meets nothing) equal the full path's (ray cast, then the physics), bit for bit."""
+    from sim_rig.control.cartesian import tool_down
+    from sim_rig.press import top_of
+
+    scene = Scene(seed=2, objects=[SceneObject(kind="lime", ripeness="ripe", x=-0.10, y=-0.45)])
+    worlds = [World(scene), World(scene)]
+    for world in worlds:
+        world.settle(0.3)
+    top = top_of(worlds[0], "lime_0")
+    contacts = []
+    for dz_mm in (4.0, 2.0, 0.5, 0.0, -0.5, -1.5):
+        for world in worlds:
+            world.arm.controller.move_to(tool_down(top + [0, 0, dz_mm / 1000]))
+            while not world.arm.controller.done:
+                world.step(0.04)
+        fast, full = worlds[0].tactile, worlds[1].tactile
+        gap = full.gap_mm()
+        touched = full.gap.geom_at_min()
+        reference = full.sim.press(gap, float(full._geom_shore[touched]) if touched >= 0 else 100.0)
+        np.testing.assert_array_equal(fast.frame().image, reference.image)
+        contacts.append(fast.pad_in_contact())
+    assert contacts[0] is False and contacts[-1] is True  # both paths were taken

@@ -91,3 +91,18 @@ def test_setup_b_is_a_different_sensor() -> None:
     assert len(detect_markers(rb)) == 63
     gap = gap_map(Sphere(28.0), 2.0, CFG)
     assert b.press(gap, 70.0).gel_share > a.press(gap, 70.0).gel_share  # a softer gel takes more of it
+
+
+def test_an_untouched_gel_skips_the_physics_and_renders_exactly_what_it_would_give() -> None:
+    """`press` without interpenetration takes the painted-once rest canvas; the physics on a zero dent must
+    give the same frame, bit for bit (same seed, so the same noise)."""
+    nh, nw = CFG.native_shape
+    fast, full = GelSightSim(CFG, seed=3), GelSightSim(CFG, seed=3)
+    for gap in (np.full((nh, nw), np.inf), np.full((nh // 4, nw // 4), 2.0)):  # nothing in range; 2 mm of air
+        shortcut = fast.press(gap, 70.0)
+        physics = full._loaded(np.zeros_like(gap, dtype=np.float32), 70.0, (0.0, 0.0))
+        np.testing.assert_array_equal(shortcut.image, physics.image)
+        np.testing.assert_array_equal(shortcut.markers_px, physics.markers_px)
+        np.testing.assert_array_equal(shortcut.gel_depth_mm, physics.gel_depth_mm)
+        assert shortcut.force_n == physics.force_n == 0.0
+        assert shortcut.gel_share == physics.gel_share and not shortcut.saturated
