@@ -81,16 +81,27 @@ class Prober:
         """Fast down to just above the target (at transit speed to `descent_slow_m` above the search start, then
         at descent speed), then search steps until the contact state says contact or the wrist force passes
         `contact_force_n` (each step is a guarded move: it halts where the force trips). A force over that
-        on the transit-speed part fails the probe: the object is far taller than where it was aimed."""
+        on the transit-speed part fails the probe: the object is far taller than where it was aimed. Contact
+        on the very first step means the search began pressed in, at an unknown depth: it starts again once,
+        `search_backoff_m` higher."""
         s, motion = self.settings, self.motion
         above = s.search_above_m if command.search_above_m is None else command.search_above_m
-        z = command.target.z + min(above, self.hover_height(command))
-        start = z
-        bottom = self._bottom(command)
-        if motion.tcp().position.z - z > s.descent_slow_m + 1e-4:  # most of the way down at transit speed
-            await motion.go(self._at(command, z + s.descent_slow_m), s.transit_speed_mps, tool_down=True,
+        start = command.target.z + min(above, self.hover_height(command))
+        if motion.tcp().position.z - start > s.descent_slow_m + 1e-4:  # most of the way down at transit speed
+            await motion.go(self._at(command, start + s.descent_slow_m), s.transit_speed_mps, tool_down=True,
                             max_force_n=min(s.contact_force_n, limit))
-        speed = s.descent_speed_mps
+        z, tcp, first = await self._steps(command, start, limit)
+        if first:
+            start = min(start + s.search_backoff_m, command.target.z + self.hover_height(command))
+            log.debug("contact on the first search step: searching again from higher up", extra={"z": start})
+            await motion.go(self._at(command, start), s.descent_speed_mps, tool_down=True, guarded=False)
+            z, tcp, _ = await self._steps(command, start, limit)
+        return z, tcp
+
+    async def _steps(self, command: Probe, start: float, limit: float) -> tuple[float, Pose, bool]:
+        """Search steps from `start` down: z and pose of the first in contact, and whether that was the first."""
+        s, motion = self.settings, self.motion
+        z, speed, bottom = start, s.descent_speed_mps, self._bottom(command)
         while True:
             try:
                 tcp = await motion.go(self._at(command, z), speed, tool_down=True,
@@ -98,14 +109,14 @@ class Prober:
             except ForceLimitExceeded:
                 tcp = motion.tcp()
                 log.debug("contact by force", extra={"z": round(tcp.position.z, 5), "force_n": motion.force.force_n()})
-                return tcp.position.z, tcp
+                return tcp.position.z, tcp, z == start
             state = await self.tactile.contact_after(command.sensor, motion.driver.now())
             log.debug("search step", extra={"z": round(z, 5), "ssim": round(state.ssim, 4), "t": motion.driver.now(),
                                             "displacement_px": round(state.marker_displacement_px, 2),
                                             "force_n": round(motion.force.force_n(), 2)})
             if state.in_contact:
                 log.debug("contact by the gel", extra={"z": round(z, 5)})
-                return z, tcp
+                return z, tcp, z == start
             z -= s.search_step_mm / 1000
             speed = s.search_speed_mps
             if z < bottom - 1e-9:

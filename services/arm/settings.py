@@ -53,6 +53,8 @@ class ArmSettings(BaseSettings):
     search_above_m: float = Field(0.03, ge=0, description="stepped search starts this far above the target")
     search_below_m: float = Field(0.02, ge=0, description="and gives up this far below it")
     search_step_mm: float = Field(1.0, gt=0)
+    search_backoff_m: float = Field(0.005, ge=0, description="contact on the first search step: search again "
+                                    "from this much higher (the target was misjudged low)")
     contact_force_n: float = Field(2.0, gt=0, description="search: a wrist force above this is contact too (a flat "
                                                           "face fills the gel evenly and moves few markers)")
     max_press_mm: float = Field(6.0, gt=0, description="the gel's limit: never press deeper past contact")

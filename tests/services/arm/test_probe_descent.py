@@ -1,5 +1,6 @@
 """The probe's descent over real Zenoh against the rig: an object far taller than where the probe was aimed
-stops the transit-speed part of the descent, and the probe fails with a typed error, backed off to hover."""
+stops the transit-speed part of the descent, and the probe fails with a typed error, backed off to hover; one a
+little taller is touched on the first search step, and the search starts again from higher up."""
 
 from __future__ import annotations
 
@@ -36,3 +37,20 @@ async def test_an_object_far_above_the_aim_stops_the_fast_descent(bus: Bus, node
     after = await node.call(RIG_TRUTH_GET, TruthQuery())
     moved = next(o for o in after.objects if o.name == cube.name).pose.position
     assert abs(moved.x - c.x) < 0.002 and abs(moved.y - c.y) < 0.002  # touched, not knocked away
+
+
+async def test_contact_on_the_first_search_step_searches_again_from_higher_up(bus: Bus, node: Node) -> None:
+    await start(bus, node, "reference_cubes", touch=True)
+    await node.call(RIG_SCENE_LOAD, SceneLoad(text=SCENE))
+    await asyncio.sleep(0.5)
+    truth = await node.call(RIG_TRUTH_GET, TruthQuery())
+    cube = next(o for o in truth.objects if o.shore00 > 90)
+    c = cube.pose.position
+    top = c.z + 0.015
+    fair = (await command(node, Probe(target=Vector3(x=c.x, y=c.y, z=top), search_above_m=0.002))).press
+    low = (await command(node, Probe(target=Vector3(x=c.x, y=c.y, z=top - 0.004), search_above_m=0.002))).press
+    # Aimed 4 mm low, the search starts 2 mm inside the cube: it backs off 5 mm and finds the same contact as
+    # when aimed right (a 1 mm staircase from a different start: within one step), not 2 mm in.
+    assert low.contact_pose.position.z == pytest.approx(fair.contact_pose.position.z, abs=0.0011)
+    # without the second search it would have ended ~3 steps (~0.75 s) sooner than the fair one; with it, later
+    assert low.duration_s > fair.duration_s + 0.2, (low.duration_s, fair.duration_s)
