@@ -27,11 +27,15 @@ class ArmSettings(BaseSettings):
     # Speeds: the xArm SDK's default TCP speed is 100 mm/s, the 850's maximum 1000 mm/s.
     speed_mps: float = Field(0.1, gt=0, description="default speed of move_to and delta_step")
     max_speed_mps: float = Field(1.0, gt=0, description="every requested speed is clipped to this")
-    transit_speed_mps: float = Field(0.25, gt=0, description="probe: to the hover point, down to the search, retract")
+    # The TactEx paper names the arm's speed among its latencies' causes. Transit runs in free air at hover
+    # height; at 0.5 m/s (half the 850's cap; at the rig's 1 m/s² only moves over 0.25 m reach it) the
+    # readings of Sc4 seed 0, pressed three times through the stack, stayed within their spread at 0.25 m/s.
+    transit_speed_mps: float = Field(0.5, gt=0, description="probe: to the hover point, down to the search, retract")
     descent_speed_mps: float = Field(0.05, gt=0, description="probe: hover down to the search start (guarded: an "
                                                            "object taller than expected stops it)")
-    descent_slow_m: float = Field(0.02, ge=0, description="probe: only the last this-much of the descent to the "
-                                  "search start is at descent speed; above it the tool moves at transit speed")
+    descent_slow_m: float = Field(0.008, ge=0, description="probe: only the last this-much of the descent to the "
+                                  "search start is at descent speed; above it the tool moves at transit speed (the "
+                                  "orchestrator's detected tops are within 3 mm)")
     search_speed_mps: float = Field(0.02, gt=0, description="probe: 1 mm search steps")
     press_speed_mps: float = Field(0.01, gt=0, description="probe: 0.25 mm press steps")
     max_delta_m: float = Field(0.02, gt=0, description="largest translation of one delta step")
