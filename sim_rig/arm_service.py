@@ -110,7 +110,7 @@ class ArmService:
         return Wrench(stamp=stamp, sensor=sensor, force=tuple(force.tolist()), torque=tuple(torque.tolist()),
                       joint_torques=effort.tolist())
 
-    def audio(self, stamp: Stamp, mic: str, seconds: float) -> AudioChunk:
-        pcm = self.world.audio.read(seconds)
+    def audio(self, stamp: Stamp, mic: str, pcm: np.ndarray) -> AudioChunk:
+        """One block of the mic's samples (mono); `stamp` is its first sample's time."""
         return AudioChunk(stamp=stamp, mic=mic, sample_rate=self.world.audio.SAMPLE_RATE, channels=1,
                           pcm=pcm.reshape(-1, 1).astype(np.float32))

@@ -93,9 +93,10 @@ class Rig:
         """How far the simulated clock runs ahead of the wall clock (realtime mode sleeps this long)."""
         return (self.world.time - self._sim_start) - (time.monotonic() - self._wall_start)
 
-    def stamp(self, frame_id: str = "") -> Stamp:
+    def stamp(self, frame_id: str = "", t: float | None = None) -> Stamp:
+        """Now (or `t`), numbered in the order the rig publishes."""
         self.seq += 1
-        return Stamp(t=self.world.time, seq=self.seq, frame_id=frame_id)
+        return Stamp(t=self.world.time if t is None else t, seq=self.seq, frame_id=frame_id)
 
     # --- device streams and truth --------------------------------------------------------------
     def camera_frame(self) -> RgbdFrame:

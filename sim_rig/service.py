@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import asyncio
 
+import numpy as np
+
 from schemas.rig import RigClock, TruthQuery
 from schemas.sensors import ScaleReading
 from schemas.topics import (
@@ -60,9 +62,12 @@ async def main(node: Node, settings: RigSettings | None = None) -> None:
     world = rig.world
     settle = SettleWatch(settings.still_rad_s)
     settle_frames = settings.tactile_hz_moving < settings.tactile_hz  # a slowed stream catches up on settling
+    block: list[np.ndarray] = []  # the mic's samples since the last audio block, and that block's start
+    block_start = world.time
     while True:
         if rig.world is not world:  # a scene was loaded: streams start over on the new clock
             world, last, settle = rig.world, dict.fromkeys(last), SettleWatch(settings.still_rad_s)
+            block, block_start = [], world.time
         world.step(settings.control_dt_s)
         now = world.time
         arm.after_tick()
@@ -82,8 +87,11 @@ async def main(node: Node, settings: RigSettings | None = None) -> None:
         if world.tactile is not None and ((settle_frames and just_settled) or due(now, last["tactile"], tactile_hz)):
             tactile.put(arm.tactile(rig.stamp(settings.tactile_sensor), settings.tactile_sensor))
             last["tactile"] = now
-        if world.audio is not None:  # every tick: audio is a continuous stream
-            audio.put(arm.audio(rig.stamp(settings.mic), settings.mic, settings.control_dt_s))
+        if world.audio is not None:  # synthesised every tick (its contact windows are ticks), sent in blocks
+            block.append(world.audio.read(settings.control_dt_s))
+            if due(now, block_start, settings.audio_hz):
+                audio.put(arm.audio(rig.stamp(settings.mic, t=block_start), settings.mic, np.concatenate(block)))
+                block, block_start = [], now
         if due(now, last["camera"], camera_hz):
             camera.put(rig.camera_frame())
             last["camera"] = now

@@ -25,6 +25,8 @@ class RigSettings(BaseSettings):
     camera: str = "table"
     arm_hz: float = Field(50.0, gt=0, description="arm state and wrench")
     tactile_hz: float = Field(30.0, gt=0)
+    audio_hz: float = Field(25.0, gt=0, description="mic blocks per second (40 ms, 1764 samples: an audio "
+                            "interface's block, where one per 8 ms tick was nearly half of the rig.s messages)")
     arm: str = "main"
     tactile_sensor: str = "gelsight"
     wrench_sensor: str = "wrist"

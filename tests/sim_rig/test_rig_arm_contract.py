@@ -129,3 +129,15 @@ def _drain(sub):  # noqa: ANN001, ANN202 - any subscriber, its messages
     while (message := sub.try_recv()) is not None:
         messages.append(message)
     return messages
+
+
+async def test_audio_comes_in_40_ms_blocks_stamped_at_their_first_sample(rig: None, node: Node) -> None:
+    """25 blocks a simulated second, each holding exactly the samples up to the next block's first."""
+    blocks = node.subscribe(RIG_AUDIO, mic="gripper", capacity=1000)
+    await asyncio.wait_for(blocks.recv(), 10)
+    await asyncio.sleep(0.5)
+    got = _drain(blocks)[:20]
+    assert len(got) >= 10
+    for a, b in zip(got, got[1:], strict=False):
+        assert b.stamp.t - a.stamp.t == pytest.approx(0.04, abs=1e-6)
+        assert a.pcm.shape[0] == pytest.approx((b.stamp.t - a.stamp.t) * 44100, abs=1)
