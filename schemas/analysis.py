@@ -63,7 +63,9 @@ class StageTimes(Message):
     centroid_s: float = Field(0.0, ge=0.0, description="segmentation and 3-D centroids")
     tactile_collection_s: float = Field(0.0, ge=0.0, description="probes: hover, descend, press frames, retract")
     movement_s: float = Field(0.0, ge=0.0, description="arm travel between objects and home")
-    tactile_prediction_s: float = Field(0.0, ge=0.0, description="hardness models")
+    tactile_prediction_s: float = Field(0.0, ge=0.0, description="hardness models (each runs while the arm moves "
+                                        "on, so in wall time it overlaps movement and the stages add up to more "
+                                        "than the total)")
     rest_s: float = Field(0.0, ge=0.0, description="parsing, answer writing, messaging")
     total_s: float = Field(0.0, ge=0.0)
 

@@ -8,6 +8,7 @@ error, arm gone) is reported as such and the job goes on, so the answer says wha
 
 from __future__ import annotations
 
+import asyncio
 import logging
 import time
 from collections.abc import Awaitable, Callable
@@ -58,19 +59,62 @@ async def _probe(node: Node, settings: OrchestratorSettings, detection: Detectio
     return result
 
 
-async def _touch(node: Node, settings: OrchestratorSettings, detection: Detection, clock: StageClock) -> ObjectReport:
-    """Probe one object and estimate its hardness; a failure becomes the report's `error`."""
+async def _touch(node: Node, settings: OrchestratorSettings, detection: Detection,
+                 clock: StageClock) -> tuple[ObjectReport, ArmResult | None]:
+    """Probe one object; a failure becomes the report's `error` (and no press)."""
     found = ObjectReport(kind=detection.label, position_base=where(detection), score=detection.score)
     try:
-        result = await _probe(node, settings, detection, clock)
+        return found, await _probe(node, settings, detection, clock)
     except ServiceError as exc:
-        return found.model_copy(update={"error": f"probe failed: {exc.message}"})
+        return found.model_copy(update={"error": f"probe failed: {exc.message}"}), None
+
+
+async def _estimate(node: Node, found: ObjectReport, result: ArmResult, clock: StageClock) -> ObjectReport:
+    """The object's hardness from its press; a model failure becomes the report's `error`."""
     try:
         with clock.stage("tactile_prediction_s"):
             hardness = await node.call(HARDNESS, HardnessRequest(press=result.press))
     except ServiceError as exc:
         return found.model_copy(update={"error": f"hardness model failed: {exc.message}"})
     return found.model_copy(update={"shore00": hardness.shore00, "uncertainty": hardness.uncertainty})
+
+
+async def _touch_all(node: Node, settings: OrchestratorSettings, targets: list[Detection], clock: StageClock,
+                     report: Report) -> list[ObjectReport]:
+    """Press the targets in turn, then send the arm home. Each object's hardness is estimated while the arm
+    goes on to the next one (and home after the last): the model's ~0.1 s no longer holds the arm."""
+    slots: list[ObjectReport | asyncio.Task[ObjectReport]] = []
+    arm_gone: str | None = None
+
+    async def estimate(i: int, found: ObjectReport, result: ArmResult) -> ObjectReport:
+        done = await _estimate(node, found, result, clock)
+        await report("touch", 0.15 + 0.75 * (i + 1) / len(targets), f"{found.kind} {i + 1}/{len(targets)}: "
+                     + (done.error or f"{done.shore00:.1f} Shore 00"), _object_data(done))
+        return done
+
+    try:
+        for i, detection in enumerate(targets):
+            if arm_gone:
+                slots.append(ObjectReport(kind=detection.label, position_base=where(detection),
+                                          score=detection.score, error=arm_gone))
+                continue
+            await report("touch", 0.15 + 0.75 * i / len(targets), f"pressing {detection.label} {i + 1}/{len(targets)}")
+            found, result = await _touch(node, settings, detection, clock)
+            if result is not None:
+                slots.append(asyncio.create_task(estimate(i, found, result)))
+                continue
+            slots.append(found)
+            if not await node.alive("arm"):
+                arm_gone = "not pressed: the arm service is down"
+            await report("touch", 0.15 + 0.75 * (i + 1) / len(targets),
+                         f"{detection.label} {i + 1}/{len(targets)}: {found.error}", _object_data(found))
+        if targets and not arm_gone:
+            await _home(node, settings, clock)
+        return [slot if isinstance(slot, ObjectReport) else await slot for slot in slots]
+    finally:
+        for slot in slots:
+            if isinstance(slot, asyncio.Task) and not slot.done():
+                slot.cancel()  # a cancelled or failed job leaves no estimate running
 
 
 async def _answer(node: Node, request: AnswerRequest) -> AnalysisAnswer:
@@ -101,22 +145,7 @@ async def analyze(node: Node, settings: OrchestratorSettings, request: AnalysisR
     await report("touch", 0.15, f"found {len(found.detections)} objects; pressing {len(targets)}",
                  {"detections": [{"label": d.label, "score": round(d.score, 3)} for d in found.detections],
                   "centroid_s": round(clock.wall.centroid_s, 3)})
-    reports: list[ObjectReport] = []
-    arm_gone: str | None = None
-    for i, detection in enumerate(targets):
-        if arm_gone:
-            reports.append(ObjectReport(kind=detection.label, position_base=where(detection),
-                                        score=detection.score, error=arm_gone))
-            continue
-        await report("touch", 0.15 + 0.75 * i / len(targets), f"pressing {detection.label} {i + 1}/{len(targets)}")
-        done = await _touch(node, settings, detection, clock)
-        reports.append(done)
-        if done.error and "probe failed" in done.error and not await node.alive("arm"):
-            arm_gone = "not pressed: the arm service is down"
-        await report("touch", 0.15 + 0.75 * (i + 1) / len(targets), f"{detection.label} {i + 1}/{len(targets)}: "
-                     + (done.error or f"{done.shore00:.1f} Shore 00"), _object_data(done))
-    if targets and not arm_gone:
-        await _home(node, settings, clock)
+    reports = await _touch_all(node, settings, targets, clock, report)
     await report("answer", 0.95, "writing the answer")
     with clock.stage("rest_s"):
         answer = await _answer(node, AnswerRequest(question=request.text, plan=plan,
