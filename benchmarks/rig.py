@@ -27,7 +27,7 @@ def rgbd_fps(world: World, n: int = 120) -> float:
     world.render_rgbd()  # warm-up: GL context, buffers
     started = time.perf_counter()
     for _ in range(n):
-        world.render_rgbd()
+        world.render_rgbd(reuse=False)  # the renderer's own rate (a still scene would reuse one render)
     return n / (time.perf_counter() - started)
 
 

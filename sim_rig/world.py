@@ -85,6 +85,10 @@ def build_spec(scene: Scene) -> mujoco.MjSpec:
     return spec
 
 
+# Geoms that moved less than this (m, and rotation-matrix entries) since the last render look the same to a
+# 640×480 or 1280×720 view of the table (a pixel spans ~1 mm there; a re-render rounds the odd pixel one level
+# the other way): the camera reuses that render.
+STILL_POSE_TOL = 1e-6
 SCALE_HALF_HEIGHT_M = 0.008
 # Gel pad contact. The tactile image is made from the pad's overlap with what it presses, so each
 # 0.25 mm probe step must become ~0.25 mm more overlap (as in the hardness datasets' gap maps) at the few
@@ -181,6 +185,7 @@ class World:
                 self.audio = AudioDevice(self.model, hardness, seed=self.scene.seed)
         mujoco.mj_forward(self.model, self.data)
         self._camera: RgbdCamera | None = None
+        self._last_render: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None  # rgb, depth, poses
         self._rng = np.random.default_rng(self.scene.seed)
         self._noise_bank: np.ndarray | None = None
 
@@ -207,23 +212,32 @@ class World:
         self.step(seconds)
 
     # --- camera --------------------------------------------------------------------------------
-    def render_rgbd(self, noise: bool = True) -> tuple[np.ndarray, np.ndarray]:
-        """Colour (H×W×3 uint8) and metric depth along the optical axis (H×W float32, 0 = no reading)."""
-        if self._camera is None:
-            width, height = self.scene.camera.size
-            self._camera = RgbdCamera(self.model, CAMERA_NAME, width, height)
-        rgb, depth = self._camera.render(self.data)
-        if noise:
-            depth = self._depth_noise(depth)
-        return rgb, depth
+    def render_rgbd(self, noise: bool = True, reuse: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        """Colour (H×W×3 uint8) and metric depth along the optical axis (H×W float32, 0 = no reading).
+
+        With `reuse`, a scene whose geoms have not moved since the last render (within `STILL_POSE_TOL`) is
+        not rendered again: the same picture, with fresh depth noise. Settled objects and an arm at rest
+        are most of what the rig's camera sees, and a render is ~10 ms of its CPU."""
+        rgb, depth = self._clean_render(reuse)
+        return rgb.copy(), self._depth_noise(depth) if noise else depth.copy()
 
     def still_depth_frames(self, n: int) -> list[np.ndarray]:
         """`n` consecutive noisy depth frames of a scene that does not move: one render, `n` noise draws
-        (what `render_rgbd` gives `n` times over, at the cost of one render)."""
-        if self._camera is None:
-            self.render_rgbd(noise=False)
-        _, depth = self._camera.render(self.data)
+        (what `render_rgbd` gives `n` times over)."""
+        _, depth = self._clean_render(reuse=True)
         return [self._depth_noise(depth) for _ in range(n)]
+
+    def _clean_render(self, reuse: bool) -> tuple[np.ndarray, np.ndarray]:
+        if self._camera is None:
+            width, height = self.scene.camera.size
+            self._camera = RgbdCamera(self.model, CAMERA_NAME, width, height)
+        poses = (self.data.geom_xpos, self.data.geom_xmat)
+        last = self._last_render
+        if not (reuse and last is not None and all(np.abs(now - then).max() <= STILL_POSE_TOL
+                                                   for now, then in zip(poses, last[2:], strict=True))):
+            rgb, depth = self._camera.render(self.data)
+            last = self._last_render = (rgb, depth, poses[0].copy(), poses[1].copy())
+        return last[0], last[1]
 
     def _depth_noise(self, depth: np.ndarray) -> np.ndarray:
         """RealSense-like: σ_z ∝ z², and holes where depth jumps (object edges).

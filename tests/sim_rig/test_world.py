@@ -185,3 +185,34 @@ def test_the_gel_shortcut_without_a_pad_contact_renders_what_the_ray_casts_give(
         np.testing.assert_array_equal(fast.frame().image, reference.image)
         contacts.append(fast.pad_in_contact())
     assert contacts[0] is False and contacts[-1] is True  # both paths were taken
+
+
+def test_the_camera_reuses_its_render_while_nothing_moves_and_renders_again_when_something_does() -> None:
+    world = World(Scene(seed=3, objects=[SceneObject(kind="apple", ripeness="ripe", x=-0.10, y=-0.45)]))
+    world.settle(1.0)
+    first_rgb, first_depth = world.render_rgbd(noise=False)
+    renders = 0
+    render = world._camera.render
+
+    def counted(data):  # noqa: ANN001, ANN202 - the camera's own signature
+        nonlocal renders
+        renders += 1
+        return render(data)
+
+    world._camera.render = counted
+    noisy = []
+    for _ in range(3):
+        world.step(0.04)  # the rig steps between frames: a settled scene and an arm holding still stay put
+        noisy.append(world.render_rgbd()[1])
+    assert renders == 0  # still: the same picture ...
+    assert not np.array_equal(noisy[0], noisy[1])  # ... with fresh depth noise each time
+    fresh_rgb, fresh_depth = world.render_rgbd(noise=False, reuse=False)
+    # ... which is the picture a render gives now, but for the odd pixel rounded the other way (sub-µm motion)
+    assert np.abs(fresh_rgb.astype(int) - first_rgb).max() <= 1 and (fresh_rgb != first_rgb).mean() < 1e-4
+    assert np.abs(fresh_depth - first_depth).max() < 1e-4
+    from sim_rig.control.cartesian import tool_down
+
+    world.arm.controller.move_to(tool_down([0.30, -0.10, 0.25]))
+    world.step(0.2)
+    world.render_rgbd()
+    assert renders == 2  # the arm moved
