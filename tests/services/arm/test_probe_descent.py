@@ -10,7 +10,7 @@ import pytest
 
 from schemas.arm import Probe
 from schemas.base import Vector3
-from schemas.rig import SceneLoad, TruthQuery
+from schemas.rig import SceneLoad, TruthObject, TruthQuery
 from schemas.topics import ARM_STATE, RIG_SCENE_LOAD, RIG_TRUTH_GET
 from services.core import Conflict, Node
 from tests.conftest import Bus
@@ -19,12 +19,17 @@ from tests.services.arm.test_arm_contract import SCENE, command, start
 pytestmark = pytest.mark.slow
 
 
-async def test_an_object_far_above_the_aim_stops_the_fast_descent(bus: Bus, node: Node) -> None:
+async def _hard_cube(bus: Bus, node: Node) -> TruthObject:
+    """The platform on the cubes scene; the Shore 95 cube, as the rig has it (the test's privilege)."""
     await start(bus, node, "reference_cubes", touch=True)
     await node.call(RIG_SCENE_LOAD, SceneLoad(text=SCENE))
     await asyncio.sleep(0.5)
     truth = await node.call(RIG_TRUTH_GET, TruthQuery())
-    cube = next(o for o in truth.objects if o.shore00 > 90)
+    return next(o for o in truth.objects if o.shore00 > 90)
+
+
+async def test_an_object_far_above_the_aim_stops_the_fast_descent(bus: Bus, node: Node) -> None:
+    cube = await _hard_cube(bus, node)
     c = cube.pose.position
     top = c.z + 0.015
     aim = top - 0.040  # 40 mm too low: the transit-speed part ends 15 mm inside the cube
@@ -40,12 +45,7 @@ async def test_an_object_far_above_the_aim_stops_the_fast_descent(bus: Bus, node
 
 
 async def test_contact_on_the_first_search_step_searches_again_from_higher_up(bus: Bus, node: Node) -> None:
-    await start(bus, node, "reference_cubes", touch=True)
-    await node.call(RIG_SCENE_LOAD, SceneLoad(text=SCENE))
-    await asyncio.sleep(0.5)
-    truth = await node.call(RIG_TRUTH_GET, TruthQuery())
-    cube = next(o for o in truth.objects if o.shore00 > 90)
-    c = cube.pose.position
+    c = (await _hard_cube(bus, node)).pose.position
     top = c.z + 0.015
     fair = (await command(node, Probe(target=Vector3(x=c.x, y=c.y, z=top), search_above_m=0.002))).press
     low = (await command(node, Probe(target=Vector3(x=c.x, y=c.y, z=top - 0.004), search_above_m=0.002))).press
