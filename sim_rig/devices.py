@@ -30,7 +30,6 @@ class ArmDevice:
         self.model, self.data = model, data
         self._qpos = [model.joint(n).qposadr[0] for n in self.info.joint_names(ARM_PREFIX)]
         self._dofs = [model.joint(n).dofadr[0] for n in self.info.joint_names(ARM_PREFIX)]
-        self._tcp = model.site(self.info.site_name(prefix=ARM_PREFIX)).id
 
     @property
     def control_dt(self) -> float:
@@ -40,12 +39,6 @@ class ArmDevice:
         """(names, position rad, velocity rad/s, actuator torque N·m)."""
         return (list(self.info.joints), self.data.qpos[self._qpos].copy(), self.data.qvel[self._dofs].copy(),
                 self.data.qfrc_actuator[self._dofs].copy())
-
-    def tcp_speed_mps(self) -> float:
-        """Linear speed of the tool site (from the last physics step's velocities)."""
-        velocity = np.zeros(6)  # rotational, then linear
-        mujoco.mj_objectVelocity(self.model, self.data, mujoco.mjtObj.mjOBJ_SITE, self._tcp, velocity, 0)
-        return float(np.linalg.norm(velocity[3:]))
 
 
 class TactileDevice:
