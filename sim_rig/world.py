@@ -80,8 +80,8 @@ def build_spec(scene: Scene) -> mujoco.MjSpec:
     for obj in scene.objects:
         add_object(spec, obj)
     if scene.arm == "ufactory_850" and scene.arm_tool == "gelsight":
-        _add_pad_pairs(spec, [obj.name for obj in scene.objects], fixed=["table"] + (["scale_platform"] if scene.scale
-                                                                                  else []))
+        fixed = ["table", "scale_platform"] if scene.scale is not None else ["table"]
+        _add_pad_pairs(spec, [obj.name for obj in scene.objects], fixed)
     return spec
 
 

@@ -108,7 +108,7 @@ class GelSightSim:
 
     def _rest_canvas(self) -> np.ndarray:
         """The unloaded gel before noise (background and markers at rest), painted once: frames of a pad in air
-        are most of a probe's, and painting 63 markers cost as much as the rest of such a frame."""
+        are most of a probe's, and painting the 63 markers was ~1.3 ms of such a frame's ~2.9 ms."""
         if self._rest is None:
             self._rest = self._background.copy()
             self._painter.paint(self._rest, self._rest_px)
