@@ -8,6 +8,8 @@ from typing import Literal
 from pydantic import Field, model_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
+from services.arm.backends.sim import SimConfig
+
 SCENES_DIR = Path(__file__).parent / "scenes"
 FAST_CAMERA_HZ_MOVING, FAST_TACTILE_HZ_MOVING = 2.0, 5.0  # fast mode's defaults while the arm moves
 
@@ -44,9 +46,9 @@ class RigSettings(BaseSettings):
                                            "camera_hz in realtime mode, 2 in fast mode")
     tactile_hz_moving: float | None = Field(None, gt=0, description="tactile rate until the arm settles; "
                                             "unset: tactile_hz in realtime mode, 5 in fast mode")
-    still_rad_s: float = Field(2e-3, gt=0, description="joints slower than this count as at rest (as "
-                               "TACTEX_ARM_SIM_STILL_RAD_S: the gel's settling frame lands where the driver's "
-                               "wait ends)")
+    still_rad_s: float = Field(SimConfig.model_fields["still_rad_s"].default, gt=0,
+                               description="joints slower than this count as at rest (the sim arm driver's "
+                               "default: the gel's settling frame lands where the driver's wait ends)")
 
     @model_validator(mode="after")
     def _rates_while_moving(self) -> RigSettings:
