@@ -85,10 +85,11 @@ def build_spec(scene: Scene) -> mujoco.MjSpec:
     return spec
 
 
-# Geoms that moved less than this (m, and rotation-matrix entries) since the last render look the same to a
-# 640×480 or 1280×720 view of the table (a pixel spans ~1 mm there; a re-render rounds the odd pixel one level
-# the other way): the camera reuses that render.
-STILL_POSE_TOL = 1e-6
+# A geom whose surface moved less than this (m) since the last render looks the same to the table camera: a
+# pixel spans ~1 mm there (640×480, fx 615, 0.6 m away) and depth noise is ~1.4 mm, so 0.1 mm shifts an edge
+# by a tenth of a pixel. The camera reuses that render. Fruit rocking after a scene loads, the pad pressing
+# one, the arm settling all render again; an arm holding still, to within its servo's drift, does not.
+STILL_SURFACE_TOL_M = 1e-4
 SCALE_HALF_HEIGHT_M = 0.008
 # Gel pad contact. The tactile image is made from the pad's overlap with what it presses, so each
 # 0.25 mm probe step must become ~0.25 mm more overlap (as in the hardness datasets' gap maps) at the few
@@ -215,7 +216,7 @@ class World:
     def render_rgbd(self, noise: bool = True, reuse: bool = True) -> tuple[np.ndarray, np.ndarray]:
         """Colour (H×W×3 uint8) and metric depth along the optical axis (H×W float32, 0 = no reading).
 
-        With `reuse`, a scene whose geoms have not moved since the last render (within `STILL_POSE_TOL`) is
+        With `reuse`, a scene whose geoms have not moved since the last render (`STILL_SURFACE_TOL_M`) is
         not rendered again: the same picture, with fresh depth noise. Settled objects and an arm at rest
         are most of what the rig's camera sees, and a render is ~10 ms of its CPU."""
         rgb, depth = self._clean_render(reuse)
@@ -231,13 +232,19 @@ class World:
         if self._camera is None:
             width, height = self.scene.camera.size
             self._camera = RgbdCamera(self.model, CAMERA_NAME, width, height)
-        poses = (self.data.geom_xpos, self.data.geom_xmat)
         last = self._last_render
-        if not (reuse and last is not None and all(np.abs(now - then).max() <= STILL_POSE_TOL
-                                                   for now, then in zip(poses, last[2:], strict=True))):
+        if not (reuse and last is not None and self._surface_moved_m(last[2], last[3]) <= STILL_SURFACE_TOL_M):
             rgb, depth = self._camera.render(self.data)
-            last = self._last_render = (rgb, depth, poses[0].copy(), poses[1].copy())
+            last = self._last_render = (rgb, depth, self.data.geom_xpos.copy(), self.data.geom_xmat.copy())
         return last[0], last[1]
+
+    def _surface_moved_m(self, xpos: np.ndarray, xmat: np.ndarray) -> float:
+        """An upper bound on how far any geom's surface has moved since it stood at `xpos`, `xmat`: its centre's
+        shift plus its rotation's change (Frobenius norm, ≥ the largest a point can turn) times its bounding
+        radius (0 for planes, which only the arm's own motion could move)."""
+        shift = np.linalg.norm(self.data.geom_xpos - xpos, axis=1)
+        turn = np.linalg.norm(self.data.geom_xmat - xmat, axis=1)
+        return float((shift + turn * self.model.geom_rbound).max())
 
     def _depth_noise(self, depth: np.ndarray) -> np.ndarray:
         """RealSense-like: σ_z ∝ z², and holes where depth jumps (object edges).

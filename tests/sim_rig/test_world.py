@@ -216,3 +216,26 @@ def test_the_camera_reuses_its_render_while_nothing_moves_and_renders_again_when
     world.step(0.2)
     world.render_rgbd()
     assert renders == 2  # the arm moved
+
+
+@pytest.mark.parametrize(("surface_mm", "renders_again"), [(0.05, False), (0.3, True)])
+def test_the_camera_renders_again_once_a_turning_object_s_surface_moves_a_tenth_of_a_pixel(
+        surface_mm: float, renders_again: bool) -> None:
+    import mujoco
+
+    from sim_rig.world import STILL_SURFACE_TOL_M
+
+    world = World(Scene(seed=3, objects=[SceneObject(kind="apple", ripeness="ripe", x=-0.10, y=-0.45)]))
+    world.settle(1.0)
+    world.render_rgbd(noise=False)
+    before = world._last_render
+    apple = world.model.body("apple_0")
+    radius = float(world.model.geom_rbound[world.model.body_geomadr[apple.id]])
+    angle = surface_mm / 1000 / radius  # a turn about the vertical: its rim moves `surface_mm`, its centre not at all
+    qpos = world.data.qpos[world.model.jnt_qposadr[world.model.body_jntadr[apple.id]]:][:7]
+    turn = np.array([math.cos(angle / 2), 0.0, 0.0, math.sin(angle / 2)])
+    mujoco.mju_mulQuat(qpos[3:], turn, qpos[3:].copy())
+    mujoco.mj_forward(world.model, world.data)
+    assert (surface_mm / 1000 > STILL_SURFACE_TOL_M) is renders_again
+    world.render_rgbd(noise=False)
+    assert (world._last_render is not before) is renders_again
