@@ -35,6 +35,7 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a[:, [1, 2, 0]] * b[:, [2, 0, 1]] - a[:, [2, 0, 1]] * b[:, [1, 2, 0]]
 
 
+_NO_GEOMS, _NO_ROWS = np.empty((0, 2), dtype=np.int32), np.empty(0, dtype=np.int64)
 SLIP_EVERY = 4  # physics steps between slip samples of a contact that persists (the mean is what counts)
 
 
@@ -86,11 +87,12 @@ class ContactEventSource:
             self._window_start = t
         ncon = data.ncon
         pairs: dict[tuple[int, int], list[float]] = {}  # (listened geom, other) → [force, approach, slip]
+        geoms, rows = _NO_GEOMS, _NO_ROWS
         if ncon:
             geoms = np.asarray(data.contact.geom[:ncon])
-            rows = np.flatnonzero(self._listen[geoms].any(axis=1))
-        else:
-            geoms, rows = np.empty((0, 2), dtype=np.int64), np.empty(0, dtype=np.int64)
+            listened = self._listen[geoms]
+            if listened.any():  # most steps: no listened geom touches anything (one cheap test, not a row search)
+                rows = np.flatnonzero(listened[:, 0] | listened[:, 1])
         self._steps += 1
         if self._steps % SLIP_EVERY and self._unchanged(geoms, rows):
             return  # the same pairs as last step: no impact possible; slip is sampled every SLIP_EVERY steps
