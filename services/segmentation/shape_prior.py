@@ -28,6 +28,10 @@ MIN_POINTS = 30
 # A blob farther than this (squared Mahalanobis distance; χ² with 3 degrees of freedom at p = 0.001) from
 # every candidate class fits none of them: two touching fruit read as one blob, say. Shape then has no say.
 OUTLIER_DISTANCE2 = 16.3
+# A region cut from a blob along the classes (split.split_minority) is named by size among the classes with at
+# least this colour probability: a small lying strawberry beside an orange read as apple and pepper (0.51 and
+# 0.43), strawberry 0.01, yet only a strawberry is its size (squared distance 0.5; every other class > 100).
+REGION_MIN_COLOUR = 0.005
 SIGMA_FLOOR = 0.03  # log-extent: no class is trusted closer than ±3 % (calibration and depth error)
 
 
@@ -122,8 +126,28 @@ def relabel(instance: Instance, extents: np.ndarray | None, prior: ShapePrior) -
     known = _known_candidates(instance, prior)
     if len(known) < 2 or instance.label not in known or fits_none(instance, extents, prior):
         return instance
-    logits = np.array([np.log(instance.class_scores[k]) + prior.log_likelihood(k, extents) for k in known])
+    return _most_probable(instance, extents, prior, known)
+
+
+def name_by_size(instance: Instance, extents: np.ndarray | None, prior: ShapePrior,
+                 min_colour: float = REGION_MIN_COLOUR) -> Instance | None:
+    """The instance named by the class that best explains its colour and size among the classes with at
+    least `min_colour` whose size it fits (within `OUTLIER_DISTANCE2`); None when it fits none of them."""
+    if instance.class_scores is None or extents is None:
+        return None
+    fitting = [k for k, p in instance.class_scores.items()
+               if p >= min_colour and k in prior.mean and prior.distance2(k, extents) <= OUTLIER_DISTANCE2]
+    if not fitting:
+        return None
+    return _most_probable(instance, extents, prior, fitting)
+
+
+def _most_probable(instance: Instance, extents: np.ndarray, prior: ShapePrior, candidates: list[str]) -> Instance:
+    """The instance named by the candidate of highest colour probability × size likelihood, scored by its
+    posterior over the candidates."""
+    scores = instance.class_scores or {}
+    logits = np.array([np.log(scores[k]) + prior.log_likelihood(k, extents) for k in candidates])
     posterior = np.exp(logits - logits.max())
     posterior /= posterior.sum()
     best = int(posterior.argmax())
-    return replace(instance, label=known[best], score=float(posterior[best]))
+    return replace(instance, label=candidates[best], score=float(posterior[best]))

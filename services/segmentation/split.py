@@ -1,6 +1,10 @@
 """Touching objects: connected components make one blob of two fruit that touch. A blob whose size fits no
 kind (`shape_prior.fits_none`) is cut along the necks of its distance transform, the classic watershed
-split of touching round objects; the dense backend keeps the cut only if every piece fits a kind."""
+split of touching round objects; the dense backend keeps the cut only if every piece fits a kind.
+
+A small fruit touching a big one can leave the blob the big one's size (a lying strawberry beside an
+orange): then the cut follows the classes, where the blob's pixels of other classes form one region
+that stands off the rest in depth (`split_minority`)."""
 
 from __future__ import annotations
 
@@ -20,3 +24,31 @@ def split_touching(mask: np.ndarray, min_area_px: int = 30) -> list[np.ndarray]:
         return [mask]
     pieces = watershed(-distance, markers, mask=mask)
     return [piece for piece in (pieces == k for k in range(1, count)) if piece.sum() >= min_area_px]
+
+
+MIN_MINORITY_PX = 150  # a region of other classes smaller than this is a fruit's misread patch, not an object
+MIN_DEPTH_STEP_M = 0.015  # across the seam of two objects depth jumps (a strawberry by an orange: ~60 mm); on
+# one fruit's surface it runs on (median-filtered depth noise ~1 mm, a steep rim a few mm a pixel)
+
+
+def split_minority(mask: np.ndarray, classes: np.ndarray, majority: int, depth: np.ndarray) -> list[np.ndarray]:
+    """`[rest, region]` when the blob's largest connected region of classes other than `majority` has at
+    least `MIN_MINORITY_PX` and, along its seam with the rest, a median depth step of `MIN_DEPTH_STEP_M`;
+    `[mask]` otherwise."""
+    other = (mask & (classes != majority)).astype(np.uint8)
+    count, regions, stats, _ = cv2.connectedComponentsWithStats(other, connectivity=8)
+    if count < 2:
+        return [mask]
+    largest = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+    region = regions == largest
+    rest = mask & ~region
+    if stats[largest, cv2.CC_STAT_AREA] < MIN_MINORITY_PX or not rest.any():
+        return [mask]
+    kernel = np.ones((3, 3), np.uint8)
+    region_seam = depth[region & cv2.dilate(rest.astype(np.uint8), kernel).astype(bool)]
+    rest_seam = depth[rest & cv2.dilate(region.astype(np.uint8), kernel).astype(bool)]
+    region_seam, rest_seam = region_seam[region_seam > 0], rest_seam[rest_seam > 0]  # 0: no depth reading
+    if not (region_seam.size and rest_seam.size):
+        return [mask]
+    step = abs(float(np.median(region_seam)) - float(np.median(rest_seam)))
+    return [rest, region] if step >= MIN_DEPTH_STEP_M else [mask]

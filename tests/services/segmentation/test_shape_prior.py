@@ -7,7 +7,7 @@ import pytest
 
 from services.segmentation.centroid import Pinhole
 from services.segmentation.instances import Instance
-from services.segmentation.shape_prior import ShapePrior, extents_mm, fits_none, instance_extents, relabel
+from services.segmentation.shape_prior import ShapePrior, extents_mm, fits_none, instance_extents, name_by_size, relabel
 
 CAMERA = Pinhole(600.0, 600.0, 320.0, 240.0)
 
@@ -92,3 +92,13 @@ def test_fits_none_only_when_no_known_candidate_is_the_blobs_size() -> None:
     assert not fits_none(_instance("lemon", {"lemon": 0.5, "tomato": 0.4}), np.array([58.0, 43, 15]), PRIOR)
     assert not fits_none(_instance("kiwi", {"kiwi": 0.9}), np.array([110.0, 52, 18]), PRIOR)  # no size on record
     assert not fits_none(_instance("lemon", {"lemon": 0.5}), None, PRIOR)
+
+
+def test_a_region_cut_along_the_classes_is_named_by_size_among_faint_colour_candidates() -> None:
+    round_blob = np.array([55.0, 53, 18])
+    found = name_by_size(_instance("lemon", {"lemon": 0.98, "tomato": 0.01}), round_blob, PRIOR)
+    assert found is not None and found.label == "tomato"  # relabel keeps it a lemon (tomato under min_colour)
+    faint = _instance("lemon", {"lemon": 0.996, "tomato": 0.004})  # tomato under the floor, and no lemon is round
+    assert name_by_size(faint, round_blob, PRIOR) is None
+    assert name_by_size(_instance("lemon", {"lemon": 0.6, "tomato": 0.4}), np.array([110.0, 52, 18]), PRIOR) is None
+    assert name_by_size(_instance("lemon", {"lemon": 0.6}), None, PRIOR) is None
