@@ -35,20 +35,28 @@ def split_minority(mask: np.ndarray, classes: np.ndarray, majority: int, depth: 
     """`[rest, region]` when the blob's largest connected region of classes other than `majority` has at
     least `MIN_MINORITY_PX` and, along its seam with the rest, a median depth step of `MIN_DEPTH_STEP_M`;
     `[mask]` otherwise."""
-    other = (mask & (classes != majority)).astype(np.uint8)
+    rows, cols = np.nonzero(mask.any(axis=1))[0], np.nonzero(mask.any(axis=0))[0]
+    if not rows.size:
+        return [mask]
+    box = np.s_[max(rows[0] - 1, 0):rows[-1] + 2, max(cols[0] - 1, 0):cols[-1] + 2]  # the blob, 1 px round it
+    blob, blob_classes, blob_depth = mask[box], classes[box], depth[box]
+    other = (blob & (blob_classes != majority)).astype(np.uint8)
     count, regions, stats, _ = cv2.connectedComponentsWithStats(other, connectivity=8)
     if count < 2:
         return [mask]
     largest = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
     region = regions == largest
-    rest = mask & ~region
+    rest = blob & ~region
     if stats[largest, cv2.CC_STAT_AREA] < MIN_MINORITY_PX or not rest.any():
         return [mask]
     kernel = np.ones((3, 3), np.uint8)
-    region_seam = depth[region & cv2.dilate(rest.astype(np.uint8), kernel).astype(bool)]
-    rest_seam = depth[rest & cv2.dilate(region.astype(np.uint8), kernel).astype(bool)]
+    region_seam = blob_depth[region & cv2.dilate(rest.astype(np.uint8), kernel).astype(bool)]
+    rest_seam = blob_depth[rest & cv2.dilate(region.astype(np.uint8), kernel).astype(bool)]
     region_seam, rest_seam = region_seam[region_seam > 0], rest_seam[rest_seam > 0]  # 0: no depth reading
     if not (region_seam.size and rest_seam.size):
         return [mask]
-    step = abs(float(np.median(region_seam)) - float(np.median(rest_seam)))
-    return [rest, region] if step >= MIN_DEPTH_STEP_M else [mask]
+    if abs(float(np.median(region_seam)) - float(np.median(rest_seam))) < MIN_DEPTH_STEP_M:
+        return [mask]
+    pieces = [np.zeros_like(mask), np.zeros_like(mask)]
+    pieces[0][box], pieces[1][box] = rest, region
+    return pieces
