@@ -12,6 +12,7 @@ from services.arm.backends.sim import SimConfig
 
 SCENES_DIR = Path(__file__).parent / "scenes"
 FAST_CAMERA_HZ_MOVING, FAST_TACTILE_HZ_MOVING = 2.0, 5.0  # fast mode's defaults while the arm moves
+REALTIME_CAMERA_HZ, FAST_CAMERA_HZ = 30.0, 10.0  # the camera's default rate with the arm at rest, per mode
 
 
 class RigSettings(BaseSettings):
@@ -20,7 +21,13 @@ class RigSettings(BaseSettings):
     scene: str = Field("fruit_market", description="a shipped scene name, or a path to a YAML/JSON scene file")
     mode: Literal["realtime", "fast"] = Field("realtime", description="pace to the wall clock, or run flat out")
     control_dt_s: float = Field(0.008, gt=0, description="simulated time per tick; a multiple of the arm's 4 ms")
-    camera_hz: float = Field(30.0, gt=0)
+    # Fast mode runs the clock 2-10× ahead of the wall, so a 30 Hz camera there is 60-300 frames a wall
+    # second, each rendered (~10-25 ms on software GL), copied and decoded again by the sensors and
+    # segmentation services, on the 2 cores the probe's physics needs. TactEx reads the camera once per job
+    # (10 depth frames), so fast mode defaults to 10 Hz: scenarios Sc1-Sc4, 2 scenes each, 3.54 → 3.08 s
+    # per object of wall time, the centroid stage unchanged (docs/results/scenarios.md has the full run).
+    camera_hz: float | None = Field(None, gt=0, description="camera rate with the arm at rest; unset: 30 in "
+                                    "realtime mode, 10 in fast mode")
     clock_hz: float = Field(10.0, gt=0)
     truth_hz: float = Field(2.0, gt=0)
     scale_hz: float = Field(10.0, gt=0)
@@ -51,8 +58,10 @@ class RigSettings(BaseSettings):
                                "default: the gel's settling frame lands where the driver's wait ends)")
 
     @model_validator(mode="after")
-    def _rates_while_moving(self) -> RigSettings:
+    def _rates_per_mode(self) -> RigSettings:
         fast = self.mode == "fast"
+        if self.camera_hz is None:
+            self.camera_hz = FAST_CAMERA_HZ if fast else REALTIME_CAMERA_HZ
         if self.camera_hz_moving is None:
             self.camera_hz_moving = min(self.camera_hz, FAST_CAMERA_HZ_MOVING) if fast else self.camera_hz
         if self.tactile_hz_moving is None:

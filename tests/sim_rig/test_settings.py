@@ -1,4 +1,4 @@
-"""Rig settings: the stream rates while the arm moves follow the mode unless set."""
+"""Rig settings: the camera's rate, and the stream rates while the arm moves, follow the mode unless set."""
 
 from __future__ import annotations
 
@@ -11,10 +11,11 @@ def test_realtime_keeps_full_rates_while_moving() -> None:
     assert settings.tactile_hz_moving == settings.tactile_hz == 30.0
 
 
-def test_fast_mode_slows_the_frames_while_moving() -> None:
+def test_fast_mode_slows_the_frames_while_moving_and_the_camera_at_rest() -> None:
     settings = RigSettings(mode="fast")
     assert settings.camera_hz_moving == 2.0 and settings.tactile_hz_moving == 5.0
-    assert settings.camera_hz == 30.0 and settings.tactile_hz == 30.0  # still: full rate
+    assert settings.camera_hz == 10.0 and settings.tactile_hz == 30.0  # at rest: the gel at full rate
+    assert RigSettings(mode="fast", camera_hz=30.0).camera_hz == 30.0
 
 
 def test_rates_while_moving_can_be_set_and_never_exceed_what_was_asked() -> None:
