@@ -108,6 +108,8 @@ class RigArmMove(Message):
                                                "winding its wrist)")
     joints: list[float] | None = None
     speed_mps: float | None = Field(None, gt=0, le=1.0, description="None: the controller's working speed")
+    accel_mps2: float | None = Field(None, gt=0, description="TCP acceleration; None: the controller's working "
+                                     "acceleration (capped at the arm's maximum)")
     timeout_s: float = Field(30.0, gt=0)
 
     @model_validator(mode="after")

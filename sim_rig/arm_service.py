@@ -54,8 +54,9 @@ class ArmService:
             if request.pose is not None:
                 p, q = request.pose.position, request.pose.orientation
                 target = tool_down([p.x, p.y, p.z]) if request.tool_down else [p.x, p.y, p.z, q.w, q.x, q.y, q.z]
-                limits = (None if request.speed_mps is None
-                          else dataclasses.replace(controller.limits, linear_speed=request.speed_mps))
+                limits = dataclasses.replace(controller.limits,
+                                             linear_speed=request.speed_mps or controller.limits.linear_speed,
+                                             linear_accel=request.accel_mps2 or controller.limits.linear_accel)
                 controller.move_to(target, limits=limits)
             else:
                 controller.move_joints(request.joints)

@@ -28,7 +28,7 @@ class Motion:
         return self.driver.latest.tcp
 
     async def go(self, target: Pose, speed_mps: float, *, tool_down: bool = False,
-                 max_force_n: float | None = None, guarded: bool = True) -> Pose:
+                 max_force_n: float | None = None, guarded: bool = True, accel_mps2: float | None = None) -> Pose:
         """One checked move: inside the box, speed capped, aborted (and halted) over the force limit.
 
         `guarded=False` is for backing straight off a contact: that lowers the force, and a guard still
@@ -37,7 +37,7 @@ class Motion:
         self.setpoint = None  # any other motion ends a delta stream; delta_step sets it again
         limit = min(max_force_n or self.settings.max_force_n, self.settings.max_force_n)
         move = asyncio.ensure_future(self.driver.move(target, clip_speed(self.settings, speed_mps),
-                                                      tool_down=tool_down))
+                                                      tool_down=tool_down, accel_mps2=accel_mps2))
         watch = asyncio.ensure_future(self.force.wait_over(limit) if guarded else asyncio.Event().wait())
         try:
             await asyncio.wait({move, watch}, return_when=asyncio.FIRST_COMPLETED)

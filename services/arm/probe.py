@@ -27,6 +27,12 @@ class Prober:
     def _at(self, command: Probe, z: float) -> Pose:
         return Pose(position=Vector3(x=command.target.x, y=command.target.y, z=z))  # tool_down sets the rotation
 
+    async def _transit(self, target: Pose, *, guarded: bool = True, max_force_n: float | None = None) -> Pose:
+        """A move in free air: transit speed and acceleration, tool down."""
+        s = self.settings
+        return await self.motion.go(target, s.transit_speed_mps, tool_down=True, max_force_n=max_force_n,
+                                    guarded=guarded, accel_mps2=s.transit_accel_mps2)
+
     def hover_height(self, command: Probe) -> float:
         """The command's hover height, never below the service's safety height (the wire carries every
         field, so a command cannot leave it unset)."""
@@ -52,9 +58,8 @@ class Prober:
         hover = self._at(command, command.target.z + self.hover_height(command))
         here = motion.tcp().position
         if here.z < hover.position.z - 1e-3:  # rise first: a straight line from low down could sweep objects
-            await motion.go(Pose(position=Vector3(x=here.x, y=here.y, z=hover.position.z)), s.transit_speed_mps,
-                            tool_down=True)
-        await motion.go(hover, s.transit_speed_mps, tool_down=True)
+            await self._transit(Pose(position=Vector3(x=here.x, y=here.y, z=hover.position.z)))
+        await self._transit(hover)
         started = motion.driver.now()
         await self.tactile.set_reference(sensor)
         reference = PressFrame(frame=await self.tactile.frame_after(sensor, motion.driver.now()), tcp=motion.tcp(),
@@ -67,13 +72,13 @@ class Prober:
             raise  # a Stop or an e-stop: whoever cancelled has halted the arm; do not move it
         except Exception:
             try:  # back straight off the object before reporting
-                await motion.go(hover, s.transit_speed_mps, tool_down=True, guarded=False)
+                await self._transit(hover, guarded=False)
             except Exception:
                 log.exception("retract after a failed probe failed")
             raise
         finally:
             motion.force.untare()
-        await motion.go(hover, s.transit_speed_mps, tool_down=True, guarded=False)  # retract
+        await self._transit(hover, guarded=False)  # retract
         return PressSequence(sensor=sensor, reference=reference, frames=frames, contact_pose=contact_pose,
                              duration_s=motion.driver.now() - started)
 
@@ -88,8 +93,7 @@ class Prober:
         above = s.search_above_m if command.search_above_m is None else command.search_above_m
         start = command.target.z + min(above, self.hover_height(command))
         if motion.tcp().position.z - start > s.descent_slow_m + 1e-4:  # most of the way down at transit speed
-            await motion.go(self._at(command, start + s.descent_slow_m), s.transit_speed_mps, tool_down=True,
-                            max_force_n=min(s.contact_force_n, limit))
+            await self._transit(self._at(command, start + s.descent_slow_m), max_force_n=min(s.contact_force_n, limit))
         z, tcp, first = await self._steps(command, start, limit)
         if first:
             start = min(start + s.search_backoff_m, command.target.z + self.hover_height(command))

@@ -31,6 +31,12 @@ class ArmSettings(BaseSettings):
     # height; at 0.5 m/s (half the 850's cap; at the rig's 1 m/s² only moves over 0.25 m reach it) the
     # readings of Sc4 seed 0, pressed three times through the stack, stayed within their spread at 0.25 m/s.
     transit_speed_mps: float = Field(0.5, gt=0, description="probe: to the hover point, down to the search, retract")
+    # The search and press steps keep the driver's working acceleration (the sim's 1 m/s², at which the
+    # hardness datasets were made: at 2 m/s² for every move, Sc4 seed 0's mango read 68.8-72.8 against
+    # 72.6-79.1). Transit moves are in free air, so they take the xArm SDK's default 2 m/s²: 0.45 s less
+    # robot time per object (in process: hover, 70 mm descent and retract over Sc4 seed 0's five objects).
+    transit_accel_mps2: float = Field(2.0, gt=0, description="probe: acceleration of the transit moves (to the "
+                                      "hover point, the fast part of the descent, retract)")
     descent_speed_mps: float = Field(0.05, gt=0, description="probe: hover down to the search start (guarded: an "
                                                            "object taller than expected stops it)")
     descent_slow_m: float = Field(0.008, ge=0, description="probe: only the last this-much of the descent to the "

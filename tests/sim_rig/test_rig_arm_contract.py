@@ -63,6 +63,19 @@ async def test_pressing_a_sphere_shows_in_tactile_wrench_and_state(rig: None, no
     assert stopped.completed
 
 
+async def test_a_move_may_ask_for_its_own_acceleration(rig: None, node: Node) -> None:
+    """0.2 m straight out and back at 0.5 m/s, the tool's heading unchanged: at the controller's 1 m/s² the
+    profile takes 0.90 s, at 3 m/s² 0.57 s (each move then settles)."""
+    await node.call(RIG_ARM_MOVE, RigArmMove(pose=above(0.25, 0.0, 0.25), tool_down=True), arm="main")
+    durations = {}
+    for accel, x in ((None, 0.45), (3.0, 0.25)):
+        moved = await node.call(RIG_ARM_MOVE, RigArmMove(pose=above(x, 0.0, 0.25), tool_down=True, speed_mps=0.5,
+                                                         accel_mps2=accel), arm="main")
+        assert moved.completed
+        durations[accel] = moved.duration_s
+    assert durations[3.0] < durations[None] - 0.2
+
+
 async def test_out_of_workspace_is_refused_with_a_typed_error(rig: None, node: Node) -> None:
     with pytest.raises(BadRequest, match="WorkspaceError|workspace") as info:
         await node.call(RIG_ARM_MOVE, RigArmMove(pose=above(1.5, 0.0, 0.2)), arm="main")

@@ -25,8 +25,10 @@ class ArmDriver(ABC):
         """Connect; raise ServiceUnavailable naming what is missing (SDK, robot, rig)."""
 
     @abstractmethod
-    async def move(self, target: Pose, speed_mps: float, *, tool_down: bool = False) -> Pose:
-        """Straight-line TCP move; `tool_down` ignores the orientation and points the tool down."""
+    async def move(self, target: Pose, speed_mps: float, *, tool_down: bool = False,
+                   accel_mps2: float | None = None) -> Pose:
+        """Straight-line TCP move; `tool_down` ignores the orientation and points the tool down; `accel_mps2`
+        None is the driver's working acceleration."""
 
     @abstractmethod
     async def home(self) -> Pose:

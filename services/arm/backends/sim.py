@@ -57,11 +57,13 @@ class SimDriver(ArmDriver):
         async for state in self._states:
             self._got_state(state)
 
-    async def move(self, target: Pose, speed_mps: float, *, tool_down: bool = False) -> Pose:
+    async def move(self, target: Pose, speed_mps: float, *, tool_down: bool = False,
+                   accel_mps2: float | None = None) -> Pose:
         start = self.latest
         assert start is not None
-        expected = profile_s(distance(start.tcp, target), speed_mps, self.config.accel_mps2)
-        request = RigArmMove(pose=target, tool_down=tool_down, speed_mps=speed_mps,
+        accel = accel_mps2 or self.config.accel_mps2
+        expected = profile_s(distance(start.tcp, target), speed_mps, accel)
+        request = RigArmMove(pose=target, tool_down=tool_down, speed_mps=speed_mps, accel_mps2=accel,
                              timeout_s=self.config.move_timeout_s)
         return await self._run(request, start.stamp.t + expected)
 

@@ -70,12 +70,14 @@ class XArmDriver(ArmDriver):
         await asyncio.to_thread(api.set_mode, 0)  # position mode
         await asyncio.to_thread(api.set_state, state=0)  # ready to move
 
-    async def move(self, target: Pose, speed_mps: float, *, tool_down: bool = False) -> Pose:
+    async def move(self, target: Pose, speed_mps: float, *, tool_down: bool = False,
+                   accel_mps2: float | None = None) -> Pose:
         p = target.position
         q = geometry.tool_down(p.x, p.y) if tool_down else as_tuple(target.orientation)
         roll, pitch, yaw = (math.degrees(a) for a in to_rpy(q))
         code = await asyncio.to_thread(self.api.set_position, x=p.x * 1000, y=p.y * 1000, z=p.z * 1000, roll=roll,
-                                       pitch=pitch, yaw=yaw, speed=speed_mps * 1000, mvacc=self.config.accel_mmps2,
+                                       pitch=pitch, yaw=yaw, speed=speed_mps * 1000,
+                                       mvacc=accel_mps2 * 1000 if accel_mps2 else self.config.accel_mmps2,
                                        wait=True)
         _check(code, "set_position")
         return (await self._read()).tcp

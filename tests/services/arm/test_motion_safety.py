@@ -28,7 +28,8 @@ class SlowDriver(ArmDriver):
 
     async def start(self) -> None: ...
 
-    async def move(self, target: Pose, speed_mps: float, *, tool_down: bool = False) -> Pose:
+    async def move(self, target: Pose, speed_mps: float, *, tool_down: bool = False,
+                   accel_mps2: float | None = None) -> Pose:
         self.speeds.append(speed_mps)
         await asyncio.sleep(10)
         return target
@@ -91,7 +92,8 @@ async def test_targets_outside_the_box_and_oversized_deltas_are_refused() -> Non
 class LaggingDriver(SlowDriver):
     """Reaches every target short by 0.4 mm in z, like an arm pressed against a contact."""
 
-    async def move(self, target: Pose, speed_mps: float, *, tool_down: bool = False) -> Pose:
+    async def move(self, target: Pose, speed_mps: float, *, tool_down: bool = False,
+                   accel_mps2: float | None = None) -> Pose:
         p = target.position
         reached = Pose(position=Vector3(x=p.x, y=p.y, z=p.z + 0.0004), orientation=target.orientation)
         self._got_state(self.latest.model_copy(update={"tcp": reached}))

@@ -120,6 +120,9 @@ async def test_moves_are_blocking_sdk_calls_in_mm_and_degrees(fake_sdk: type[Fak
     assert (kwargs["x"], kwargs["y"], kwargs["z"]) == pytest.approx((-200.0, -400.0, 100.0))
     assert abs(kwargs["roll"]) == pytest.approx(180.0) and kwargs["pitch"] == pytest.approx(0.0, abs=1e-6)
     assert reached.position.z == pytest.approx(0.1)
+    assert kwargs["mvacc"] == pytest.approx(2000.0)  # mm/s², the SDK's default unless a move asks for more
+    await arm.move(Pose(position=Vector3(x=-0.2, y=-0.4, z=0.2)), 0.5, tool_down=True, accel_mps2=3.0)
+    assert next(c for c in reversed(api.calls) if c[0] == "set_position")[2]["mvacc"] == pytest.approx(3000.0)
     # the tool points down: its z axis is the base's −z
     q = reached.orientation
     assert 1 - 2 * (q.x * q.x + q.y * q.y) == pytest.approx(-1.0, abs=1e-6)
