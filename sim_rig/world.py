@@ -241,7 +241,7 @@ class World:
     def _surface_moved_m(self, xpos: np.ndarray, xmat: np.ndarray) -> float:
         """An upper bound on how far any geom's surface has moved since it stood at `xpos`, `xmat`: its centre's
         shift plus its rotation's change (Frobenius norm, ≥ the largest a point can turn) times its bounding
-        radius (0 for planes, which only the arm's own motion could move)."""
+        radius (0 for a plane: the table, which stays put)."""
         shift = np.linalg.norm(self.data.geom_xpos - xpos, axis=1)
         turn = np.linalg.norm(self.data.geom_xmat - xmat, axis=1)
         return float((shift + turn * self.model.geom_rbound).max())
