@@ -27,11 +27,11 @@ class Prober:
     def _at(self, command: Probe, z: float) -> Pose:
         return Pose(position=Vector3(x=command.target.x, y=command.target.y, z=z))  # tool_down sets the rotation
 
-    async def _transit(self, target: Pose, *, guarded: bool = True, max_force_n: float | None = None) -> Pose:
-        """A move in free air: transit speed and acceleration, tool down."""
+    async def _transit(self, target: Pose, *, guarded: bool = True) -> Pose:
+        """A move in free air at hover height: transit speed and acceleration, tool down."""
         s = self.settings
-        return await self.motion.go(target, s.transit_speed_mps, tool_down=True, max_force_n=max_force_n,
-                                    guarded=guarded, accel_mps2=s.transit_accel_mps2)
+        return await self.motion.go(target, s.transit_speed_mps, tool_down=True, guarded=guarded,
+                                    accel_mps2=s.transit_accel_mps2)
 
     def hover_height(self, command: Probe) -> float:
         """The command's hover height, never below the service's safety height (the wire carries every
@@ -93,7 +93,10 @@ class Prober:
         above = s.search_above_m if command.search_above_m is None else command.search_above_m
         start = command.target.z + min(above, self.hover_height(command))
         if motion.tcp().position.z - start > s.descent_slow_m + 1e-4:  # most of the way down at transit speed
-            await self._transit(self._at(command, start + s.descent_slow_m), max_force_n=min(s.contact_force_n, limit))
+            # at the driver's working acceleration, not the transit one: an object far taller than aimed at is
+            # met at the speed it always was (at 2 m/s² the Shore 95 cube of test_probe_descent slid 2.1 mm)
+            await motion.go(self._at(command, start + s.descent_slow_m), s.transit_speed_mps, tool_down=True,
+                            max_force_n=min(s.contact_force_n, limit))
         z, tcp, first = await self._steps(command, start, limit)
         if first:
             start = min(start + s.search_backoff_m, command.target.z + self.hover_height(command))

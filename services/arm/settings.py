@@ -35,8 +35,9 @@ class ArmSettings(BaseSettings):
     # hardness datasets were made: at 2 m/s² for every move, Sc4 seed 0's mango read 68.8-72.8 against
     # 72.6-79.1). Transit moves are in free air, so they take the xArm SDK's default 2 m/s²: 0.45 s less
     # robot time per object (in process: hover, 70 mm descent and retract over Sc4 seed 0's five objects).
-    transit_accel_mps2: float = Field(2.0, gt=0, description="probe: acceleration of the transit moves (to the "
-                                      "hover point, the fast part of the descent, retract)")
+    # The fast part of the descent keeps the working acceleration: it may meet an object taller than aimed at.
+    transit_accel_mps2: float = Field(2.0, gt=0, description="probe: acceleration of the moves at hover height "
+                                      "(to the hover point, retract)")
     descent_speed_mps: float = Field(0.05, gt=0, description="probe: hover down to the search start (guarded: an "
                                                            "object taller than expected stops it)")
     descent_slow_m: float = Field(0.008, ge=0, description="probe: only the last this-much of the descent to the "
