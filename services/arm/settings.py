@@ -33,9 +33,10 @@ class ArmSettings(BaseSettings):
     transit_speed_mps: float = Field(0.5, gt=0, description="probe: to the hover point, down to the search, retract")
     # The search and press steps keep the driver's working acceleration (the sim's 1 m/s², at which the
     # hardness datasets were made: at 2 m/s² for every move, Sc4 seed 0's mango read 68.8-72.8 against
-    # 72.6-79.1). Transit moves are in free air, so they take the xArm SDK's default 2 m/s²: 0.45 s less
-    # robot time per object (in process: hover, 70 mm descent and retract over Sc4 seed 0's five objects).
-    # The fast part of the descent keeps the working acceleration: it may meet an object taller than aimed at.
+    # 72.6-79.1). Moves at hover height are in free air, so they take the xArm SDK's default 2 m/s²: 0.31 s
+    # less robot time per object (in process, the moves to hover and the retracts over Sc4 seed 0's five
+    # objects). The fast part of the descent keeps the working acceleration: it may meet an object taller
+    # than aimed at (at 2 m/s² too it would save another 0.13 s).
     transit_accel_mps2: float = Field(2.0, gt=0, description="probe: acceleration of the moves at hover height "
                                       "(to the hover point, retract)")
     descent_speed_mps: float = Field(0.05, gt=0, description="probe: hover down to the search start (guarded: an "
