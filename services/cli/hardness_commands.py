@@ -14,7 +14,7 @@ eval_app = typer.Typer(help="Evaluate models and write docs/results/.", no_args_
 DATASETS = Path("var") / "datasets"
 MODELS = Path("var") / "models"
 STAGE_DATA = {"pretrain": "hardness-pretrain", "finetune": "hardness-finetune"}
-EVAL_STAGES = ("pretrain", "loo", "unseen", "fruit", "arm")
+EVAL_STAGES = ("pretrain", "loo", "loo_arm", "unseen", "fruit", "arm")
 
 
 @train_app.callback()
@@ -95,7 +95,7 @@ def eval_hardness(
     = None,
     pretrained: Annotated[Path | None, typer.Option("--pretrained", help="its pretrained checkpoint (default:"
                                                    " MODEL/pretrained)")] = None,
-    stages: Annotated[str, typer.Option("--stages", help="comma list of pretrain, loo, unseen, fruit, arm")]
+    stages: Annotated[str, typer.Option("--stages", help="comma list of pretrain, loo, loo_arm, unseen, fruit, arm")]
     = ",".join(EVAL_STAGES),
     pretrain_data: Annotated[Path, typer.Option("--pretrain-data")] = DATASETS / "hardness-pretrain",
     finetune_data: Annotated[Path, typer.Option("--finetune-data")] = DATASETS / "hardness-finetune",
@@ -103,6 +103,9 @@ def eval_hardness(
     fruit_data: Annotated[Path, typer.Option("--fruit-data")] = DATASETS / "fruit-ripeness",
     arm_data: Annotated[Path, typer.Option("--arm-data")] = DATASETS / "hardness-arm",
     loo_epochs: Annotated[int | None, typer.Option("--loo-epochs", min=1, help="fine-tuning epochs per fold")] = None,
+    loo_arm_data: Annotated[list[Path] | None, typer.Option("--loo-arm-data", help="loo_arm: the presses to fine-tune"
+                                                            " on before the folds (default: the model's own last-stage"
+                                                            " data); repeat for several")] = None,
     fired_only: Annotated[bool, typer.Option("--fruit-fired-only/--fruit-all", help="fruit: only presses where"
                                             " the contact rule fired")] = False,
     plots: Annotated[bool, typer.Option("--plots/--no-plots")] = True,
@@ -118,9 +121,9 @@ def eval_hardness(
         raise typer.BadParameter(f"unknown stages {unknown}; known: {', '.join(EVAL_STAGES)}")
     model = model or MODELS_DIR / DEFAULT_MODEL
     pretrained = pretrained or model / "pretrained"
-    data = {"pretrain": pretrain_data, "loo": finetune_data, "unseen": unseen_data, "fruit": fruit_data,
-            "arm": arm_data}
+    data = {"pretrain": pretrain_data, "loo": finetune_data, "loo_arm": finetune_data, "unseen": unseen_data,
+            "fruit": fruit_data, "arm": arm_data}
     entry = evaluate_model(model, pretrained, {s: data[s] for s in wanted}, loo_epochs=loo_epochs,
-                           fired_only=fired_only, plots=plots)
+                           fired_only=fired_only, plots=plots, stage_roots=loo_arm_data or None)
     print(json.dumps({k: v for k, v in entry.get("stages", {}).items()}, default=str)[:2000])
 

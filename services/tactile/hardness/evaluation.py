@@ -3,16 +3,17 @@ fine-tuning, unseen shapes, and the fruit rank test. Each returns plain figures 
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import tempfile
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from services.tactile.hardness.cache import EncodedSet
-from services.tactile.hardness.checkpoint import load_checkpoint
+from services.tactile.hardness.checkpoint import load_checkpoint, read_card
 from services.tactile.hardness.metrics import scores
-from services.tactile.hardness.runs import default_config, encoded, leave_one_out
+from services.tactile.hardness.runs import default_config, encoded, finetune, leave_one_out
 from services.tactile.hardness.statistics import fruit_rank_tests
 from services.tactile.hardness.training import TrainConfig, predict
 
@@ -62,6 +63,24 @@ def loo(pretrained: Path | str, finetune_root: Path | str, epochs: int | None = 
                for g, (p, t) in per_object.items()}
     return StageResult(scores(pred, true) | {"per_object": objects, "epochs": config.epochs,
                                              "rehearsal": config.rehearsal}, pred, true)
+
+
+def loo_after_stage(pretrained: Path | str, stage_roots: Sequence[Path | str], stage_config: TrainConfig,
+                    finetune_root: Path | str, epochs: int | None = None, rehearsal: float | None = None,
+                    log: Callable[[str], None] = print) -> StageResult:
+    """Leave-one-object-out from a checkpoint first fine-tuned on other presses of the fine-tuning sensor (the
+    rig's arm presses, none of them of the 7 objects): the pretrained checkpoint fine-tuned on `stage_roots` by
+    `stage_config`, then `loo` from it (its folds rehearse the stage's presses). The stage's own run is in
+    the figures' `stage`."""
+    with tempfile.TemporaryDirectory(prefix="hardness-stage-") as folder:
+        run = finetune(stage_config, list(stage_roots), pretrained, folder, log=log)
+        result = loo(folder, finetune_root, epochs, rehearsal, log)
+        card = read_card(folder)
+    result.figures["stage"] = {"data": card["data"].get("name"), "path": card["data"].get("path"),
+                               "train_presses": card["train_presses"], "epochs": stage_config.epochs,
+                               "rehearsal": stage_config.rehearsal, "seed": stage_config.seed,
+                               "val": run.metrics["val"]}
+    return result
 
 
 def fruit(folder: Path | str, fruit_root: Path | str, fired_only: bool = False) -> dict:

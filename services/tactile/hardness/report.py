@@ -10,7 +10,9 @@ from services.core import reports
 from services.tactile.hardness.models import ARCHITECTURES
 
 NAME = "hardness"
-STAGES = (("pretrain", "pretrain test"), ("finetune_loo", "fine-tuned (LOO)"), ("unseen_shapes", "unseen shapes"))
+STAGES = (("pretrain", "pretrain test"), ("finetune_loo", "fine-tuned (LOO)"),
+          ("finetune_loo_arm", "LOO after arm presses"), ("unseen_shapes", "unseen shapes"))
+LOO_STAGES = {"finetune_loo": "", "finetune_loo_arm": " after arm presses"}
 
 
 def results_path() -> Path:
@@ -97,13 +99,14 @@ def table3(models: dict) -> str:
 def per_object(models: dict) -> str:
     lines = []
     for model_id, entry in sorted(models.items()):
-        objects = entry.get("stages", {}).get("finetune_loo", {}).get("per_object")
-        if not objects:
-            continue
-        lines += [f"### Leave-one-object-out: {model_id}", "", "| held-out object | true | median pred | RMSE |",
-                  "|---|---|---|---|"]
-        lines += [f"| {g} | {o['truth']:.0f} | {o['median']:.2f} | {o['rmse']:.2f} |" for g, o in objects.items()]
-        lines.append("")
+        for key, after in LOO_STAGES.items():
+            objects = entry.get("stages", {}).get(key, {}).get("per_object")
+            if not objects:
+                continue
+            lines += [f"### Leave-one-object-out{after}: {model_id}", "",
+                      "| held-out object | true | median pred | RMSE |", "|---|---|---|---|"]
+            lines += [f"| {g} | {o['truth']:.0f} | {o['median']:.2f} | {o['rmse']:.2f} |" for g, o in objects.items()]
+            lines.append("")
     return "\n".join(lines)
 
 
@@ -129,7 +132,18 @@ def training_data(models: dict) -> str:
     return "\n".join(["### Training data", "", *lines, ""]) if lines else ""
 
 
+def commands(models: dict) -> str:
+    """Which command scored which stages of each model (rows accumulate over several commands)."""
+    lines = []
+    for model_id, entry in sorted(models.items()):
+        by_command: dict[str, list[str]] = {}
+        for key, figures in entry.get("stages", {}).items():
+            by_command.setdefault(figures.get("command") or entry.get("command") or "?", []).append(key)
+        lines += [f"- {model_id} {', '.join(keys)}: `{cmd}`" for cmd, keys in by_command.items()]
+    return "\n".join(["### Commands", "", *lines, ""]) if lines else ""
+
+
 def write(models: dict, notes: str = "") -> None:
     text = "\n".join(part for part in (training_data(models), rig_table(models), per_object(models), table3(models),
-                                        notes) if part)
+                                        commands(models), notes) if part)
     reports.save(NAME, table2(models), {"models": models}, notes=text)

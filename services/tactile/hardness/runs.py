@@ -113,9 +113,10 @@ def rehearsal_set(config: TrainConfig, init_card: dict | None, n_finetune: int,
     if config.rehearsal <= 0:
         return None, None
     root = root or (init_card or {}).get("data", {}).get("path")
-    if root is None or not Path(root).is_dir():
+    roots = [] if root is None else str(root).split(",")  # a checkpoint fine-tuned on several sets names them all
+    if not roots or not all(Path(r).is_dir() for r in roots):
         raise CheckpointError(f"rehearsal needs the pretraining data; {root!r} is not a dataset folder")
-    pool = encoded(root, config).where(lambda r: r.split == "train")
+    pool = encoded_all(roots, config).where(lambda r: r.split == "train")
     k = min(len(pool), round(config.rehearsal * n_finetune))
     keep = np.sort(np.random.default_rng(config.seed).choice(len(pool), k, replace=False))
     return pool.subset(keep), {"path": str(root), "name": pool.dataset.get("name"), "presses": int(k)}

@@ -9,6 +9,7 @@ from services.core import reports
 from services.tactile.hardness import evaluation, report
 from services.tactile.hardness.checkpoint import read_card
 from services.tactile.hardness.plots import scatter
+from services.tactile.hardness.training import TrainConfig
 
 
 def _has_data(root: Path) -> bool:
@@ -16,10 +17,22 @@ def _has_data(root: Path) -> bool:
     return (Path(root) / "card.json").is_file() or any((Path(root) / "presses").glob("*.npz"))
 
 
+def stage_roots_of(card: dict) -> list[Path]:
+    """The dataset folders of a model's last fine-tuning run when they are not the 7 fine-tuning objects (the
+    rig's arm presses): what `loo_arm` fine-tunes the pretrained checkpoint on before its folds."""
+    data = card.get("data") or {}
+    if card["config"]["stage"] != "finetune" or "hardness-finetune" in str(data.get("name")) or not data.get("path"):
+        return []
+    return [Path(p) for p in str(data["path"]).split(",")]
+
+
 def evaluate_model(model: Path, pretrained: Path, data: dict[str, Path], loo_epochs: int | None = None,
-                   fired_only: bool = False, plots: bool = True) -> dict:
-    """Run the requested stages ("pretrain", "loo", "unseen", "fruit", "arm" → dataset folder); skipped stages
-    (no data, no pretrained checkpoint, no fine-tuned model) are listed in the entry's `skipped`.
+                   fired_only: bool = False, plots: bool = True, stage_roots: list[Path] | None = None) -> dict:
+    """Run the requested stages ("pretrain", "loo", "loo_arm", "unseen", "fruit", "arm" → dataset folder); skipped
+    stages (no data, no pretrained checkpoint, no fine-tuned model) are listed in the entry's `skipped`.
+
+    "loo_arm" is leave-one-object-out from the pretrained checkpoint fine-tuned first on `stage_roots` (default:
+    the model's own last-stage data, the rig's arm presses) by the model's own last-stage recipe.
 
     A pretrained-only checkpoint (card stage "pretrain") is its own pretrained checkpoint: the stages
     that use the pretrained weights (pretrain test, LOO, unseen shapes) run; the fine-tuned-model ones
@@ -29,21 +42,30 @@ def evaluate_model(model: Path, pretrained: Path, data: dict[str, Path], loo_epo
     pretrained = model if pretrained_only else pretrained
     models = report.load_models()
     entry = models.get(card["model_id"], {})
-    entry.update({"arch": card["arch"], "scale": report.scale_label(card), "config": card["config"],
-                  "command": reports_command()})
+    command = reports_command()
     stages, skipped = entry.setdefault("stages", {}), []
+    for figures in stages.values():  # stages an earlier command scored keep that command
+        figures.setdefault("command", entry.get("command"))
+    entry.update({"arch": card["arch"], "scale": report.scale_label(card), "config": card["config"],
+                  "command": command})
     have_pretrained = (Path(pretrained) / "card.json").is_file()
     if have_pretrained:
-        entry["training_data"] = {"pretrain": training_run(read_card(pretrained))}
+        # runs whose checkpoint folders are gone (an earlier stage of the chain) keep what was recorded of them
+        entry["training_data"] = {**entry.get("training_data", {}), "pretrain": training_run(read_card(pretrained))}
         if not pretrained_only:
             entry["training_data"].update(finetune_runs(card))
     results: dict[str, evaluation.StageResult] = {}
+    roots = stage_roots or stage_roots_of(card)
     for stage, root in data.items():
         needs_pretrained = stage not in ("fruit", "arm")
         missing = (f"no dataset at {root}" if not _has_data(root)
                    else f"no pretrained checkpoint at {pretrained}" if needs_pretrained and not have_pretrained
                    else f"{model} is a pretrained-only checkpoint (Table 3 uses the fine-tuned model)"
                    if stage == "fruit" and pretrained_only else None)
+        if stage == "loo_arm" and missing is None:
+            missing = ("no arm presses to fine-tune on first (the model's last stage was not on them; pass"
+                       " --loo-arm-data)" if not roots else
+                       next((f"no dataset at {r}" for r in roots if not _has_data(r)), None))
         if missing is not None:
             skipped.append(f"{stage}: {missing}")
             continue
@@ -53,6 +75,9 @@ def evaluate_model(model: Path, pretrained: Path, data: dict[str, Path], loo_epo
             # the fine-tuned model's own recipe; a pretrained-only checkpoint gets the stage default
             rehearsal = None if pretrained_only else card["config"].get("rehearsal", 0.0)
             results["finetune_loo"] = evaluation.loo(pretrained, root, loo_epochs, rehearsal)
+        elif stage == "loo_arm":
+            results["finetune_loo_arm"] = evaluation.loo_after_stage(
+                pretrained, roots, TrainConfig.from_dict(card["config"]), root, loo_epochs)
         elif stage == "unseen":
             results["unseen_shapes"] = evaluation.on_split(pretrained, root, None)
             if not pretrained_only:
@@ -64,7 +89,7 @@ def evaluate_model(model: Path, pretrained: Path, data: dict[str, Path], loo_epo
             # a press on a pear that tipped over touches nothing: score the presses that touched
             results["arm_test"] = evaluation.on_split(model, root, "test", fired_only=True)
     for key, result in results.items():
-        stages[key] = result.figures
+        stages[key] = result.figures | {"command": command}
         if plots and len(result.true) >= 2:
             path = reports.RESULTS_DIR / f"hardness_{card['model_id']}_{key}.png"
             scatter(result.pred, result.true, f"{card['model_id']}: {key} (RMSE {result.figures['rmse']:.2f})", path)
@@ -120,7 +145,9 @@ def reports_command() -> str:
 
 NOTES = """Stages: *pretrain test* = the pretrained checkpoint on the hardness-pretrain test split; *fine-tuned
 (LOO)* = the pretrained checkpoint fine-tuned on 6 of the 7 fine-tuning objects and tested on the held-out
-one, pooled over the 7 folds; *unseen shapes* = the pretrained checkpoint on hardness-unseen-shapes (same
+one, pooled over the 7 folds; *LOO after arm presses* = the same folds from the pretrained checkpoint fine-tuned
+first on the model's own rig arm presses (its last stage's data and recipe; none of them of the 7 objects), each
+fold rehearsing those presses; *unseen shapes* = the pretrained checkpoint on hardness-unseen-shapes (same
 sensor setup A as pretraining). *Rig arm presses*: the model itself on presses the simulated arm made
 in the rig: hardness-arm's test split (presses where the contact rule fired) and every fruit-ripeness
 press (fruit at places and seeds no training press used). Fruit: one-sided Mann–Whitney U (= Wilcoxon

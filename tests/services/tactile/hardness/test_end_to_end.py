@@ -51,7 +51,10 @@ def test_train_then_eval_on_tiny_datasets(tiny_datasets: dict[str, Path], tmp_pa
     results = json.loads(Path("docs/results/hardness.json").read_text())
     entry = results["models"]["final"]
     assert entry["scale"] == "CPU default"
-    assert entry["skipped"] == ["fruit: no dataset at no-such-folder", "arm: no dataset at no-arm-folder"]
+    # its last stage was on the fine-tuning objects: no arm stage of its own for loo_arm to start from
+    assert entry["skipped"] == ["loo_arm: no arm presses to fine-tune on first (the model's last stage was not on"
+                                " them; pass --loo-arm-data)", "fruit: no dataset at no-such-folder",
+                                "arm: no dataset at no-arm-folder"]
     loo = entry["stages"]["finetune_loo"]
     assert len(loo["per_object"]) == 7 and loo["n"] == 7 and np.isfinite(loo["rmse"])
     assert loo["rehearsal"] == 1.0  # LOO fine-tunes by the model's own recipe
@@ -89,3 +92,16 @@ def test_fine_tune_again_on_the_rigs_arm_presses(tiny_datasets: dict[str, Path],
     assert entry["stages"]["arm_test"]["n"] == 1 and entry["skipped"] == []
     assert list(entry["training_data"]) == ["pretrain", "finetune", "finetune on hardness-arm"]
     assert "### Rig arm presses" in Path("docs/results/hardness.md").read_text()
+
+    # LOO after the arm stage: the pretrained checkpoint fine-tuned on rig's own arm presses by its recipe, then
+    # the 7 folds from there, each rehearsing the arm presses
+    _run(["eval", "hardness", "--model", "rig", "--pretrained", "pre", "--stages", "loo_arm", "--finetune-data",
+          str(fine), "--loo-epochs", "1"])
+    loo = json.loads(Path("docs/results/hardness.json").read_text())["models"]["rig"]["stages"]["finetune_loo_arm"]
+    assert len(loo["per_object"]) == 7 and np.isfinite(loo["rmse"]) and loo["rehearsal"] == 2.0
+    assert loo["stage"]["data"] == "hardness-arm" and loo["stage"]["train_presses"] == card["train_presses"]
+    assert loo["stage"]["epochs"] == 1 and loo["stage"]["rehearsal"] == 1.0
+    table = Path("docs/results/hardness.md").read_text()
+    assert "Leave-one-object-out after arm presses: rig" in table
+    # rows accumulate over commands: the stages each scored are listed with it (in process both read alike)
+    assert "- rig arm_test, finetune_loo_arm: `" in table
