@@ -63,7 +63,9 @@ def evaluate_model(model: Path, pretrained: Path, data: dict[str, Path], loo_epo
                    else f"{model} is a pretrained-only checkpoint (Table 3 uses the fine-tuned model)"
                    if stage == "fruit" and pretrained_only else None)
         if stage == "loo_arm" and missing is None:
-            missing = ("no arm presses to fine-tune on first (the model's last stage was not on them; pass"
+            missing = ("a pretrained-only checkpoint has no arm-stage recipe (loo_arm takes a fine-tuned model's)"
+                       if pretrained_only else
+                       "no arm presses to fine-tune on first (the model's last stage was not on them; pass"
                        " --loo-arm-data)" if not roots else
                        next((f"no dataset at {r}" for r in roots if not _has_data(r)), None))
         if missing is not None:

@@ -41,13 +41,15 @@ def test_a_pretrained_only_checkpoint_gets_its_own_labelled_row(tiny_datasets: d
     model = _pretrained_only(tmp_path / "resnet34_lstm1-32-f2", pre)
 
     entry = evaluate_model(model, model / "pretrained", {"pretrain": pre, "unseen": tiny_datasets[
-        "hardness-unseen-shapes"], "fruit": pre}, plots=False)
+        "hardness-unseen-shapes"], "fruit": pre, "loo_arm": pre}, plots=False, stage_roots=[pre])
 
     assert entry["scale"] == "reduced scale, CPU"
     assert set(entry["stages"]) == {"pretrain", "unseen_shapes"}  # no "unseen_shapes_finetuned"
     assert entry["stages"]["unseen_shapes"]["n"] == 3 and "rmse" in entry["stages"]["pretrain"]
-    assert len(entry["skipped"]) == 1 and entry["skipped"][0].startswith("fruit: ")
+    assert len(entry["skipped"]) == 2 and entry["skipped"][0].startswith("fruit: ")
     assert "pretrained-only" in entry["skipped"][0]
+    assert entry["skipped"][1] == "loo_arm: a pretrained-only checkpoint has no arm-stage recipe (loo_arm takes a" \
+                                  " fine-tuned model's)"
     assert list(entry["training_data"]) == ["pretrain"]
     run = entry["training_data"]["pretrain"]["run"]
     assert (run["train_presses"], run["epochs"], run["input_size"]) == (5, 2, 32)
