@@ -106,6 +106,12 @@ def pretrain(config: TrainConfig, data_root: Path | str, out: Path | str | None,
     return output
 
 
+def data_roots(path: Path | str | None) -> list[Path]:
+    """The dataset folders of a card's data path: a checkpoint trained on several sets names them all, comma-joined
+    (`encoded_all`)."""
+    return [] if not path else [Path(p) for p in str(path).split(",")]
+
+
 def rehearsal_set(config: TrainConfig, init_card: dict | None, n_finetune: int,
                   root: Path | str | None = None) -> tuple[EncodedSet | None, dict | None]:
     """`config.rehearsal` × `n_finetune` presses drawn (seeded) from the train split of the data `init`
@@ -113,7 +119,7 @@ def rehearsal_set(config: TrainConfig, init_card: dict | None, n_finetune: int,
     if config.rehearsal <= 0:
         return None, None
     root = root or (init_card or {}).get("data", {}).get("path")
-    roots = [] if root is None else str(root).split(",")  # a checkpoint fine-tuned on several sets names them all
+    roots = data_roots(root)
     if not roots or not all(Path(r).is_dir() for r in roots):
         raise CheckpointError(f"rehearsal needs the pretraining data; {root!r} is not a dataset folder")
     pool = encoded_all(roots, config).where(lambda r: r.split == "train")

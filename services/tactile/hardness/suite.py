@@ -9,6 +9,7 @@ from services.core import reports
 from services.tactile.hardness import evaluation, report
 from services.tactile.hardness.checkpoint import read_card
 from services.tactile.hardness.plots import scatter
+from services.tactile.hardness.runs import data_roots
 from services.tactile.hardness.training import TrainConfig
 
 
@@ -21,9 +22,9 @@ def stage_roots_of(card: dict) -> list[Path]:
     """The dataset folders of a model's last fine-tuning run when they are not the 7 fine-tuning objects (the
     rig's arm presses): what `loo_arm` fine-tunes the pretrained checkpoint on before its folds."""
     data = card.get("data") or {}
-    if card["config"]["stage"] != "finetune" or "hardness-finetune" in str(data.get("name")) or not data.get("path"):
+    if card["config"]["stage"] != "finetune" or "hardness-finetune" in str(data.get("name")):
         return []
-    return [Path(p) for p in str(data["path"]).split(",")]
+    return data_roots(data.get("path"))
 
 
 def evaluate_model(model: Path, pretrained: Path, data: dict[str, Path], loo_epochs: int | None = None,
