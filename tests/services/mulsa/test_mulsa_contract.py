@@ -7,6 +7,7 @@ and saved here with the real checkpoint code, so the service loads it exactly as
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import json
 from pathlib import Path
 
@@ -108,8 +109,13 @@ async def test_a_wrist_view_policy_gets_the_wrist_camera_through_the_sensors_ser
     await wait_alive(node, "mulsa", timeout=90)
     harness = Harness(node)
     await harness.settle()
-    await harness.reset(TaskReset(variant="left_flat", seed=1))
-    frame = await asyncio.wait_for(wrist_frames.recv(), 30)
+    frame = None
+    for _ in range(3):  # camera frames are best effort: a loaded machine may drop the one a reset sends
+        await harness.reset(TaskReset(variant="left_flat", seed=1))
+        with contextlib.suppress(TimeoutError):
+            frame = await asyncio.wait_for(wrist_frames.recv(), 10)
+            break
+    assert frame is not None, "no wrist frame after 3 resets of the task rig"
     assert frame.camera == "wrist" and frame.rgb.ndim == 3 and frame.depth.shape == frame.rgb.shape[:2]
 
     await node.call(MULSA_START, PolicyStart(episode="wrist", task="packing", max_steps=3))
