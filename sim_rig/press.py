@@ -15,7 +15,7 @@ from services.segmentation.centroid import TOP_BAND_M
 from services.tactile.metrics import detect_markers, is_contact, marker_displacement, ssim_volume
 from sim_rig.control.cartesian import tool_down
 from sim_rig.devices import pad_wrench
-from sim_rig.settings import RigSettings
+from sim_rig.settings import REALTIME_TACTILE_HZ, RigSettings
 from sim_rig.touch import OBJECT_GROUP
 from sim_rig.world import World
 
@@ -31,7 +31,7 @@ CONTACT_FORCE_N: float = ArmSettings.model_fields["contact_force_n"].default
 STATE_DT_S = 1 / RigSettings.model_fields["arm_hz"].default
 STILL_RAD_S: float = SimConfig.model_fields["still_rad_s"].default
 ACCEL_MPS2: float = SimConfig.model_fields["accel_mps2"].default
-FRAME_WAIT_S = 1 / RigSettings.model_fields["tactile_hz"].default  # the next frame of the rig's GelSight stream
+FRAME_WAIT_S = 1 / REALTIME_TACTILE_HZ  # the next frame of the rig's GelSight stream (real time)
 
 
 @dataclass

@@ -13,6 +13,7 @@ from services.arm.backends.sim import SimConfig
 SCENES_DIR = Path(__file__).parent / "scenes"
 FAST_CAMERA_HZ_MOVING, FAST_TACTILE_HZ_MOVING = 2.0, 5.0  # fast mode's defaults while the arm moves
 REALTIME_CAMERA_HZ, FAST_CAMERA_HZ = 30.0, 10.0  # the camera's default rate with the arm at rest, per mode
+REALTIME_TACTILE_HZ, FAST_TACTILE_HZ = 30.0, 10.0  # the gel's default rate with the arm at rest, per mode
 
 
 class RigSettings(BaseSettings):
@@ -33,7 +34,11 @@ class RigSettings(BaseSettings):
     scale_hz: float = Field(10.0, gt=0)
     camera: str = "table"
     arm_hz: float = Field(50.0, gt=0, description="arm state and wrench")
-    tactile_hz: float = Field(30.0, gt=0)
+    # At rest in fast mode nothing waits on the gel's stream: the probe takes the frame sent on the settling
+    # sample (below), so a 30 Hz stream was 30 renders, encodes and contact states per simulated second for
+    # no reader. At 10 Hz: scenarios Sc1-Sc4, 2 scenes each, 2.62 → 2.53 s per object of wall time.
+    tactile_hz: float | None = Field(None, gt=0, description="tactile rate with the arm at rest; unset: 30 in "
+                                     "realtime mode, 10 in fast mode")
     audio_hz: float = Field(25.0, gt=0, description="mic blocks per second (40 ms, 1764 samples: an audio "
                             "interface's block, where one per 8 ms tick was nearly half of the rig.s messages)")
     arm: str = "main"
@@ -64,6 +69,8 @@ class RigSettings(BaseSettings):
             self.camera_hz = FAST_CAMERA_HZ if fast else REALTIME_CAMERA_HZ
         if self.camera_hz_moving is None:
             self.camera_hz_moving = min(self.camera_hz, FAST_CAMERA_HZ_MOVING) if fast else self.camera_hz
+        if self.tactile_hz is None:
+            self.tactile_hz = FAST_TACTILE_HZ if fast else REALTIME_TACTILE_HZ
         if self.tactile_hz_moving is None:
             self.tactile_hz_moving = min(self.tactile_hz, FAST_TACTILE_HZ_MOVING) if fast else self.tactile_hz
         return self

@@ -112,7 +112,7 @@ async def test_fast_mode_renders_the_camera_slowly_while_the_arm_moves(rig: None
 async def test_fast_mode_slows_the_gel_until_the_arm_settles_then_sends_the_settling_frame(rig: None,
                                                                                             node: Node) -> None:
     """5 Hz (simulated) while the joints move, at a press step's speed too; one frame stamped like the
-    second at-rest state (where the sim arm driver ends its wait), then the full rate."""
+    second at-rest state (where the sim arm driver ends its wait), then fast mode's at-rest rate, 10 Hz."""
     frames = node.subscribe(RIG_TACTILE, sensor="gelsight", capacity=1000)
     states = node.subscribe(RIG_ARM_STATE, arm="main", capacity=1000)
     await asyncio.wait_for(frames.recv(), 10)
@@ -134,7 +134,7 @@ async def test_fast_mode_slows_the_gel_until_the_arm_settles_then_sends_the_sett
                        if s.stamp.t > window[1] and resting[i] and resting[i - 1])
         assert settled in stamps  # the probe's "first frame at or after settling" is there at once
         after = [t for t in stamps if settled < t <= settled + 0.5]
-        assert len(after) >= 10  # 30 Hz (every 5th tick of 8 ms: 25 Hz) once settled
+        assert 4 <= len(after) <= 7  # 10 Hz (every 13th tick of 8 ms: 9.6 Hz) once settled
 
 
 def _drain(sub):  # noqa: ANN001, ANN202 - any subscriber, its messages
