@@ -340,7 +340,9 @@ class CartesianController:
             return
         probe = self._probe
         probe.update(self._config.q)
-        n = min(100, max(10, math.ceil(line.profile.duration / 0.02)))
+        # one check per 20 ms of the profile, two at least: a 0.25 mm press step lasts ~35 ms (10 checks of it were
+        # ~5 % of the rig's time in the probe)
+        n = min(100, max(2, math.ceil(line.profile.duration / 0.02)))
         dt = line.profile.duration / n
         for i in range(1, n + 1):
             s = line.profile(i * dt)
