@@ -46,9 +46,12 @@ class ContactState(Message):
 
 
 class SetReference(Message):
-    """Take the sensor's next frame as the no-contact reference that contact is judged against."""
+    """Take a frame of the sensor as the no-contact reference that contact is judged against."""
 
     sensor: str = "gelsight"
+    after_t: float | None = Field(None, description="the first frame stamped at or after this robot time, the "
+                                  "newest one already received included (a probe names the frame it took at "
+                                  "hover); unset: the next frame to arrive")
 
 
 class ReferenceSet(Message):

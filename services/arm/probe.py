@@ -61,9 +61,11 @@ class Prober:
             await self._transit(Pose(position=Vector3(x=here.x, y=here.y, z=hover.position.z)))
         await self._transit(hover)
         started = motion.driver.now()
-        await self.tactile.set_reference(sensor)
+        # One frame at hover is both the press's reference and the one contact is judged against: the frame
+        # sent on the settling sample, so neither waits for the stream's next (fast mode: 10 Hz at rest).
         reference = PressFrame(frame=await self.tactile.frame_after(sensor, motion.driver.now()), tcp=motion.tcp(),
                                depth_mm=0.0)
+        await self.tactile.set_reference(sensor, after_t=reference.frame.stamp.t)
         motion.force.tare()  # the free gel's reading is the zero of the force limit
         try:
             contact_z, contact_pose = await self._search(command, limit)

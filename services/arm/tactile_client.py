@@ -25,9 +25,10 @@ class TactileClient:
             self._frames[sensor] = self.node.subscribe(TACTILE_FRAME, sensor=sensor)
             self._contacts[sensor] = self.node.subscribe(CONTACT_STATE, sensor=sensor)
 
-    async def set_reference(self, sensor: str) -> ReferenceSet:
+    async def set_reference(self, sensor: str, after_t: float | None = None) -> ReferenceSet:
+        """The tactile service's reference: its first frame stamped at or after `after_t` (None: its next)."""
         self.watch(sensor)
-        return await self.node.call(TACTILE_REFERENCE, SetReference(sensor=sensor), sensor=sensor)
+        return await self.node.call(TACTILE_REFERENCE, SetReference(sensor=sensor, after_t=after_t), sensor=sensor)
 
     async def frame_after(self, sensor: str, t: float) -> TactileFrame:
         """The first frame taken at or after robot time `t` (after a move has settled)."""

@@ -7,6 +7,7 @@ import asyncio
 
 from schemas.hardness import HardnessRequest, HardnessResult
 from schemas.perception import ContactState, ReferenceSet, SetReference
+from schemas.sensors import TactileFrame
 from schemas.topics import CONTACT_STATE, HARDNESS, TACTILE_FRAME, TACTILE_REFERENCE
 from services.core import BadRequest, Node, RequestTimeout
 from services.tactile.contact import ContactDetector
@@ -19,14 +20,21 @@ async def main(node: Node, settings: TactileSettings | None = None) -> None:
     detector = ContactDetector()
     # Loaded once, before main's first await: the service counts as alive only once it can answer.
     estimator = HardnessEstimator.load(settings.model_dir, settings.mc_samples, settings.mirror_average)
-    waiting: list[asyncio.Future] = []  # reference requests waiting for the next frame
+    waiting: list[tuple[float | None, asyncio.Future]] = []  # reference requests: (after_t, reply)
+    newest: TactileFrame | None = None
     state = node.publisher(CONTACT_STATE, sensor=settings.sensor)
+
+    def reference_from(frame: TactileFrame) -> ReferenceSet:
+        markers = detector.set_reference(frame.image)
+        return ReferenceSet(stamp=frame.stamp, sensor=settings.sensor, markers=markers)
 
     async def take_reference(request: SetReference) -> ReferenceSet:
         if request.sensor != settings.sensor:
             raise BadRequest(f"this tactile service serves {settings.sensor!r}, not {request.sensor!r}")
+        if request.after_t is not None and newest is not None and newest.stamp.t >= request.after_t:
+            return reference_from(newest)  # the frame asked for is here: no wait for another one
         future: asyncio.Future = asyncio.get_running_loop().create_future()
-        waiting.append(future)
+        waiting.append((request.after_t, future))
         try:
             return await asyncio.wait_for(future, settings.reference_timeout_s)
         except TimeoutError as exc:
@@ -40,12 +48,14 @@ async def main(node: Node, settings: TactileSettings | None = None) -> None:
     node.set_health_check(lambda: ("ok", {"reference": detector.reference is not None,
                                           "model_id": estimator.model_id}))
     async for frame in node.subscribe(TACTILE_FRAME, sensor=settings.sensor):
-        if waiting:  # a requested reference is this frame, not one judged against the old reference
-            markers = detector.set_reference(frame.image)
-            for future in waiting:
+        newest = frame
+        due = [future for after_t, future in waiting if after_t is None or frame.stamp.t >= after_t]
+        if due:  # a requested reference is this frame, not one judged against the old reference
+            reference = reference_from(frame)
+            for future in due:
                 if not future.done():
-                    future.set_result(ReferenceSet(stamp=frame.stamp, sensor=settings.sensor, markers=markers))
-            waiting.clear()
+                    future.set_result(reference)
+            waiting[:] = [(after_t, future) for after_t, future in waiting if future not in due]
             continue
         # Frame work (~8 ms) runs off the loop so requests are answered meanwhile.
         metrics = await asyncio.to_thread(detector.evaluate, frame.image)

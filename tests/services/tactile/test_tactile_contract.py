@@ -13,6 +13,7 @@ from schemas.perception import SetReference
 from schemas.sensors import TactileFrame
 from schemas.topics import CONTACT_STATE, TACTILE_FRAME, TACTILE_REFERENCE
 from services.core import BadRequest, Node, RequestTimeout
+from sim_rig.tactile import GelSightSim, default_config
 from tests.conftest import Bus, wait_alive
 from tests.services.tactile.test_metrics import DATA, _recorded_rows, needs_data
 
@@ -59,3 +60,24 @@ async def test_reference_requests_fail_clearly(tactile: None, node: Node) -> Non
         await node.call(TACTILE_REFERENCE, SetReference(sensor="gelsight"))
     with pytest.raises(BadRequest, match="serves 'gelsight'"):
         await node.call(TACTILE_REFERENCE, SetReference(sensor="finger"), sensor="gelsight")
+
+
+async def test_a_reference_named_by_time_uses_a_frame_already_received_or_waits_for_one(tactile: None,
+                                                                                         node: Node) -> None:
+    """`after_t` names the frame a probe took at hover: held already, it is the reference at once; not yet
+    sent, the first frame stamped at or after it is (earlier ones are judged against the old reference)."""
+    frames = node.publisher(TACTILE_FRAME, sensor="gelsight")
+    states = node.subscribe(CONTACT_STATE, sensor="gelsight", capacity=16)
+    image = GelSightSim(default_config()).reference()
+    frames.put(TactileFrame(stamp=Stamp(t=1.0, seq=1), sensor="gelsight", image=image))
+    await asyncio.sleep(0.5)  # the service has it
+    held = await node.call(TACTILE_REFERENCE, SetReference(sensor="gelsight", after_t=1.0))
+    assert held.stamp.t == 1.0 and held.markers > 0
+
+    later = asyncio.create_task(node.call(TACTILE_REFERENCE, SetReference(sensor="gelsight", after_t=2.0)))
+    await asyncio.sleep(0.3)
+    frames.put(TactileFrame(stamp=Stamp(t=1.5, seq=2), sensor="gelsight", image=image))
+    judged = await asyncio.wait_for(states.recv(), 10)  # too early for the reference: judged against t = 1
+    assert judged.stamp.t == 1.5 and not later.done()
+    frames.put(TactileFrame(stamp=Stamp(t=2.0, seq=3), sensor="gelsight", image=image))
+    assert (await asyncio.wait_for(later, 10)).stamp.t == 2.0
