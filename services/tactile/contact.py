@@ -27,20 +27,28 @@ def measure(reference: np.ndarray, frame: np.ndarray, reference_markers: np.ndar
 
 
 class ContactDetector:
-    """Holds one sensor's reference; judges each new frame against it."""
+    """Holds one sensor's reference; judges each new frame against it.
+
+    The reference and its markers are one value, replaced whole: a frame judged on a worker thread while a
+    new reference is set is judged against the old pair or the new one, never a mix."""
 
     def __init__(self) -> None:
-        self.reference: np.ndarray | None = None
-        self._markers: np.ndarray | None = None
+        self._reference: tuple[np.ndarray, np.ndarray] | None = None  # (image, its markers)
+
+    @property
+    def reference(self) -> np.ndarray | None:
+        return None if self._reference is None else self._reference[0]
 
     def set_reference(self, image: np.ndarray) -> int:
         """Returns the number of markers found in the reference."""
-        self.reference = np.ascontiguousarray(image)
-        self._markers = detect_markers(self.reference)
-        return len(self._markers)
+        image = np.ascontiguousarray(image)
+        markers = detect_markers(image)
+        self._reference = (image, markers)
+        return len(markers)
 
     def evaluate(self, image: np.ndarray) -> ContactMetrics | None:
         """None until a reference is set."""
-        if self.reference is None:
+        reference = self._reference
+        if reference is None:
             return None
-        return measure(self.reference, image, self._markers)
+        return measure(reference[0], image, reference[1])
