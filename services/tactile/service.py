@@ -33,12 +33,15 @@ async def main(node: Node, settings: TactileSettings | None = None) -> None:
             raise BadRequest(f"this tactile service serves {settings.sensor!r}, not {request.sensor!r}")
         if request.after_t is not None and newest is not None and newest.stamp.t >= request.after_t:
             return reference_from(newest)  # the frame asked for is here: no wait for another one
-        future: asyncio.Future = asyncio.get_running_loop().create_future()
-        waiting.append((request.after_t, future))
+        entry = (request.after_t, asyncio.get_running_loop().create_future())
+        waiting.append(entry)
         try:
-            return await asyncio.wait_for(future, settings.reference_timeout_s)
+            return await asyncio.wait_for(entry[1], settings.reference_timeout_s)
         except TimeoutError as exc:
             raise RequestTimeout(f"no frame from {settings.sensor} within {settings.reference_timeout_s:g} s") from exc
+        finally:  # a request given up on must not set the reference later (e.g. on a clock restarted by a new scene)
+            if entry in waiting:
+                waiting.remove(entry)
 
     async def hardness(request: HardnessRequest) -> HardnessResult:
         return await asyncio.to_thread(estimator.estimate, request)
@@ -49,13 +52,12 @@ async def main(node: Node, settings: TactileSettings | None = None) -> None:
                                           "model_id": estimator.model_id}))
     async for frame in node.subscribe(TACTILE_FRAME, sensor=settings.sensor):
         newest = frame
-        due = [future for after_t, future in waiting if after_t is None or frame.stamp.t >= after_t]
+        due = [future for after_t, future in waiting
+               if not future.done() and (after_t is None or frame.stamp.t >= after_t)]
         if due:  # a requested reference is this frame, not one judged against the old reference
             reference = reference_from(frame)
             for future in due:
-                if not future.done():
-                    future.set_result(reference)
-            waiting[:] = [(after_t, future) for after_t, future in waiting if future not in due]
+                future.set_result(reference)  # its request takes it out of `waiting`
             continue
         # Frame work (~8 ms) runs off the loop so requests are answered meanwhile.
         metrics = await asyncio.to_thread(detector.evaluate, frame.image)

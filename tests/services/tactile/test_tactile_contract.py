@@ -81,3 +81,17 @@ async def test_a_reference_named_by_time_uses_a_frame_already_received_or_waits_
     assert judged.stamp.t == 1.5 and not later.done()
     frames.put(TactileFrame(stamp=Stamp(t=2.0, seq=3), sensor="gelsight", image=image))
     assert (await asyncio.wait_for(later, 10)).stamp.t == 2.0
+
+
+async def test_a_reference_request_given_up_on_does_not_set_the_reference_later(tactile: None, node: Node) -> None:
+    frames = node.publisher(TACTILE_FRAME, sensor="gelsight")
+    states = node.subscribe(CONTACT_STATE, sensor="gelsight", capacity=16)
+    image = GelSightSim(default_config()).reference()
+    frames.put(TactileFrame(stamp=Stamp(t=1.0, seq=1), sensor="gelsight", image=image))
+    await asyncio.sleep(0.5)
+    await node.call(TACTILE_REFERENCE, SetReference(sensor="gelsight", after_t=1.0))
+    with pytest.raises(RequestTimeout):  # the fixture's reference timeout is 1 s
+        await node.call(TACTILE_REFERENCE, SetReference(sensor="gelsight", after_t=5.0))
+    frames.put(TactileFrame(stamp=Stamp(t=5.0, seq=2), sensor="gelsight", image=image))
+    judged = await asyncio.wait_for(states.recv(), 10)  # judged against t = 1, not taken as a reference
+    assert judged.stamp.t == 5.0
