@@ -11,7 +11,7 @@ from pydantic_settings import BaseSettings, SettingsConfigDict
 from services.arm.backends.sim import SimConfig
 
 SCENES_DIR = Path(__file__).parent / "scenes"
-FAST_CAMERA_HZ_MOVING, FAST_TACTILE_HZ_MOVING = 2.0, 5.0  # fast mode's defaults while the arm moves
+FAST_CAMERA_HZ_MOVING, FAST_TACTILE_HZ_MOVING = 2.0, 1.0  # fast mode's defaults while the arm moves
 REALTIME_CAMERA_HZ, FAST_CAMERA_HZ = 30.0, 10.0  # the camera's default rate with the arm at rest, per mode
 REALTIME_TACTILE_HZ, FAST_TACTILE_HZ = 30.0, 10.0  # the gel's default rate with the arm at rest, per mode
 
@@ -54,6 +54,10 @@ class RigSettings(BaseSettings):
     # the rule the sim arm driver ends a move by, then one frame on that very sample, so the probe's wait
     # for a frame taken after settling costs nothing (at 5 Hz without it a press step held 0.4 s against
     # the dataset's 0.23 s, and lying strawberries crept out from under the pad), then the full rate.
+    # 1 Hz, not 5: a press step lasts ~0.24 s, so at 5 Hz most steps also sent a frame just before the
+    # settling one that no one read, yet it was rendered (~10 ms of the rig's wall time), relayed and
+    # judged for contact. Scenarios Sc1-Sc4, 2 scenes each, run alternately: 2.39 / 2.49 → 2.18 / 2.24 s per
+    # object of wall time.
     camera_hz_moving: float | None = Field(None, gt=0, description="camera rate while the arm moves; unset: "
                                            "camera_hz in realtime mode, 2 in fast mode")
     tactile_hz_moving: float | None = Field(None, gt=0, description="tactile rate until the arm settles; "
