@@ -145,6 +145,12 @@ class Subscriber(Generic[T]):
         while (received := await self.recv_received()) is not None:
             yield received.message
 
+    async def arrivals(self) -> AsyncIterator[str]:
+        """The key of each message as it arrives, undecoded: for a watcher that needs when, not what (a
+        camera frame is ~2 MB to copy out of Zenoh and check)."""
+        while (sample := await self._queue.get()) is not None:
+            yield str(sample.key_expr)
+
     async def with_keys(self) -> AsyncIterator[Received[T]]:
         while (received := await self.recv_received()) is not None:
             yield received

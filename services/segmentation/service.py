@@ -37,7 +37,7 @@ class FrameWatch:
         self.arrived = asyncio.Event()
 
     async def follow(self, node: Node, camera: str) -> None:
-        async for _ in node.subscribe(CAMERA_RGBD, camera=camera):
+        async for _ in node.subscribe(CAMERA_RGBD, camera=camera).arrivals():
             self.last_seen = time.monotonic()
             self.arrived.set()
 

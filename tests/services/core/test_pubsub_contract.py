@@ -77,6 +77,20 @@ async def test_malformed_payload_is_dropped_and_the_subscriber_lives_on(bus: Bus
     assert readings.malformed == 2
 
 
+async def test_arrivals_report_every_message_by_key_without_decoding_it(bus: Bus, node: Node) -> None:
+    watched = node.subscribe(SCALE_READING, scale="table", capacity=16)
+    await asyncio.sleep(0.2)
+    key = SCALE_READING.key(bus.robot, scale="table")
+    raw = zenoh.open(zenoh.Config.from_json5(bus.settings().zenoh_config_json()))
+    try:
+        raw.put(key, b"not a message at all")  # arrives all the same: a watcher asks when, not what
+    finally:
+        raw.close()
+    arrivals = watched.arrivals()
+    assert await asyncio.wait_for(anext(arrivals), 20) == key
+    assert watched.malformed == 0
+
+
 async def test_publisher_refuses_wildcards_and_wrong_types(node: Node) -> None:
     with pytest.raises(ValueError, match="wildcard"):
         node.publisher(SCALE_READING)
