@@ -58,7 +58,8 @@ async def main(node: Node, settings: RigSettings | None = None) -> None:
     scale = node.publisher(RIG_SCALE, scale="table")
     node.set_health_check(lambda: ("ok", {"scene": rig.world.scene.name, "sim_time_s": round(rig.world.time, 3),
                                           "mode": settings.mode, "rtf": round(rig.real_time_factor(), 2)}))
-    last: dict[str, float | None] = dict.fromkeys(["camera", "clock", "truth", "scale", "arm", "tactile", "wrench"])
+    last: dict[str, float | None] = dict.fromkeys(["camera", "clock", "truth", "scale", "arm", "tactile", "wrench",
+                                                   "moved"])
     world = rig.world
     settle = SettleWatch(settings.still_rad_s)
     settle_frames = settings.tactile_hz_moving < settings.tactile_hz  # a slowed stream catches up on settling
@@ -72,6 +73,9 @@ async def main(node: Node, settings: RigSettings | None = None) -> None:
         now = world.time
         arm.after_tick()
         moving = world.arm is not None and not world.arm.controller.done  # fast mode slows the camera then
+        if moving:
+            last["moved"] = now
+        resting = not moving and (last["moved"] is None or now - last["moved"] >= settings.camera_rest_after_s)
         just_settled = False
         if world.arm is not None:
             if due(now, last["arm"], settings.arm_hz):
@@ -82,7 +86,7 @@ async def main(node: Node, settings: RigSettings | None = None) -> None:
             if world.tactile is not None and due(now, last["wrench"], settings.arm_hz):  # the pad's wrench
                 wrench.put(arm.wrench(rig.stamp(settings.wrench_sensor), settings.wrench_sensor))
                 last["wrench"] = now
-        camera_hz = settings.camera_hz_moving if moving else settings.camera_hz
+        camera_hz = settings.camera_hz if resting else settings.camera_hz_moving
         tactile_hz = settings.tactile_hz if settle.settled else settings.tactile_hz_moving
         if world.tactile is not None and ((settle_frames and just_settled) or due(now, last["tactile"], tactile_hz)):
             tactile.put(arm.tactile(rig.stamp(settings.tactile_sensor), settings.tactile_sensor))

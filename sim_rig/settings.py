@@ -14,6 +14,7 @@ SCENES_DIR = Path(__file__).parent / "scenes"
 FAST_CAMERA_HZ_MOVING, FAST_TACTILE_HZ_MOVING = 2.0, 1.0  # fast mode's defaults while the arm moves
 REALTIME_CAMERA_HZ, FAST_CAMERA_HZ = 30.0, 10.0  # the camera's default rate with the arm at rest, per mode
 REALTIME_TACTILE_HZ, FAST_TACTILE_HZ = 30.0, 10.0  # the gel's default rate with the arm at rest, per mode
+FAST_CAMERA_REST_AFTER_S = 0.3  # fast mode: the camera's rest rate starts once the arm has rested this long
 
 
 class RigSettings(BaseSettings):
@@ -60,6 +61,11 @@ class RigSettings(BaseSettings):
     # object of wall time.
     camera_hz_moving: float | None = Field(None, gt=0, description="camera rate while the arm moves; unset: "
                                            "camera_hz in realtime mode, 2 in fast mode")
+    # The probe rests ~0.05 s between its steps. At the rest rate each of those rests sent a camera frame,
+    # rendered anew (the arm had moved), relayed and routed, with no reader: fast mode waits 0.3 s first.
+    camera_rest_after_s: float | None = Field(None, ge=0, description="the camera takes its rest rate once the "
+                                              "arm has rested this long; unset: 0 in realtime mode, 0.3 in "
+                                              "fast mode")
     tactile_hz_moving: float | None = Field(None, gt=0, description="tactile rate until the arm settles; "
                                             "unset: tactile_hz in realtime mode, 5 in fast mode")
     still_rad_s: float = Field(SimConfig.model_fields["still_rad_s"].default, gt=0,
@@ -73,6 +79,8 @@ class RigSettings(BaseSettings):
             self.camera_hz = FAST_CAMERA_HZ if fast else REALTIME_CAMERA_HZ
         if self.camera_hz_moving is None:
             self.camera_hz_moving = min(self.camera_hz, FAST_CAMERA_HZ_MOVING) if fast else self.camera_hz
+        if self.camera_rest_after_s is None:
+            self.camera_rest_after_s = FAST_CAMERA_REST_AFTER_S if fast else 0.0
         if self.tactile_hz is None:
             self.tactile_hz = FAST_TACTILE_HZ if fast else REALTIME_TACTILE_HZ
         if self.tactile_hz_moving is None:

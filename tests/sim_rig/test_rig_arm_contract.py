@@ -91,7 +91,8 @@ async def test_scene_without_an_arm_refuses_moves(rig: None, node: Node) -> None
 
 
 async def test_fast_mode_renders_the_camera_slowly_while_the_arm_moves(rig: None, node: Node) -> None:
-    """2 Hz (simulated) during a move, back to the at-rest rate (10 Hz in fast mode) on the first tick after it."""
+    """2 Hz (simulated) during a move and its first 0.3 s of rest (the probe's short rests between steps), then
+    the at-rest rate (10 Hz in fast mode)."""
     frames = node.subscribe(RIG_CAMERA, camera="table", capacity=1000)
     states = node.subscribe(RIG_ARM_STATE, arm="main", capacity=1000)
     await asyncio.wait_for(frames.recv(), 10)  # both subscriptions match before the move starts
@@ -104,9 +105,11 @@ async def test_fast_mode_renders_the_camera_slowly_while_the_arm_moves(rig: None
     stamps = [f.stamp.t for f in _drain(frames)]
     start, end = min(moving), max(moving)
     during = [t for t in stamps if start + 0.05 < t < end]
-    after = [t for t in stamps if end < t <= end + 0.5]
+    resting = [t for t in stamps if end < t < end + 0.3 - 0.01]
+    after = [t for t in stamps if end + 0.3 < t <= end + 0.8]
     assert len(during) <= (end - start) * 2.0 + 1
-    assert len(after) >= 4  # 10 Hz (every 13th tick of 8 ms: 9.6 Hz) once the arm is still, not 2
+    assert len(resting) <= 1  # still 2 Hz
+    assert len(after) >= 4  # 10 Hz (every 13th tick of 8 ms: 9.6 Hz) once the arm has rested 0.3 s, not 2
 
 
 async def test_fast_mode_slows_the_gel_until_the_arm_settles_then_sends_the_settling_frame(rig: None,

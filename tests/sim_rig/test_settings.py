@@ -24,3 +24,9 @@ def test_rates_while_moving_can_be_set_and_never_exceed_what_was_asked() -> None
     assert RigSettings(mode="fast", camera_hz_moving=30.0).camera_hz_moving == 30.0
     assert RigSettings(mode="fast", camera_hz=1.0).camera_hz_moving == 1.0
     assert RigSettings(mode="realtime", tactile_hz_moving=3.0).tactile_hz_moving == 3.0
+
+
+def test_fast_mode_keeps_the_camera_slow_through_the_probes_short_rests() -> None:
+    assert RigSettings(mode="realtime").camera_rest_after_s == 0.0
+    assert RigSettings(mode="fast").camera_rest_after_s == 0.3
+    assert RigSettings(mode="fast", camera_rest_after_s=0.0).camera_rest_after_s == 0.0
