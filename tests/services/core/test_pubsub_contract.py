@@ -61,16 +61,21 @@ async def test_wildcard_subscription_reports_the_concrete_key(bus: Bus, node: No
     assert received.key == SCALE_READING.key(bus.robot, scale="table")
 
 
+def _put_raw(bus: Bus, key: str, *payloads: bytes) -> None:
+    """Payloads straight onto the bus from a bare Zenoh session, past the typed publishers."""
+    raw = zenoh.open(zenoh.Config.from_json5(bus.settings().zenoh_config_json()))
+    try:
+        for payload in payloads:
+            raw.put(key, payload)
+    finally:
+        raw.close()
+
+
 async def test_malformed_payload_is_dropped_and_the_subscriber_lives_on(bus: Bus, node: Node) -> None:
     readings = node.subscribe(SCALE_READING, scale="table", capacity=16)
     await asyncio.sleep(0.2)
-    key = SCALE_READING.key(bus.robot, scale="table")
-    raw = zenoh.open(zenoh.Config.from_json5(bus.settings().zenoh_config_json()))
-    try:
-        raw.put(key, b"not a message at all")
-        raw.put(key, b"TXM1\xff\xff\xff\xff")  # right magic, impossible header
-    finally:
-        raw.close()
+    _put_raw(bus, SCALE_READING.key(bus.robot, scale="table"),
+             b"not a message at all", b"TXM1\xff\xff\xff\xff")  # the second: right magic, impossible header
     bus.spawn("-m", "tests.helpers.bus_peer", "publish-scale", "5", "50")
     reading = await asyncio.wait_for(readings.recv(), 20)
     assert isinstance(reading, ScaleReading)
@@ -81,11 +86,7 @@ async def test_arrivals_report_every_message_by_key_without_decoding_it(bus: Bus
     watched = node.subscribe(SCALE_READING, scale="table", capacity=16)
     await asyncio.sleep(0.2)
     key = SCALE_READING.key(bus.robot, scale="table")
-    raw = zenoh.open(zenoh.Config.from_json5(bus.settings().zenoh_config_json()))
-    try:
-        raw.put(key, b"not a message at all")  # arrives all the same: a watcher asks when, not what
-    finally:
-        raw.close()
+    _put_raw(bus, key, b"not a message at all")  # arrives all the same: a watcher asks when, not what
     arrivals = watched.arrivals()
     assert await asyncio.wait_for(anext(arrivals), 20) == key
     assert watched.malformed == 0
