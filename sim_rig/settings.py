@@ -67,7 +67,7 @@ class RigSettings(BaseSettings):
                                               "arm has rested this long; unset: 0 in realtime mode, 0.3 in "
                                               "fast mode")
     tactile_hz_moving: float | None = Field(None, gt=0, description="tactile rate until the arm settles; "
-                                            "unset: tactile_hz in realtime mode, 5 in fast mode")
+                                            "unset: tactile_hz in realtime mode, 1 in fast mode")
     still_rad_s: float = Field(SimConfig.model_fields["still_rad_s"].default, gt=0,
                                description="joints slower than this count as at rest (the sim arm driver's "
                                "default: the gel's settling frame lands where the driver's wait ends)")
