@@ -49,9 +49,9 @@ class RigSettings(BaseSettings):
     # While the arm moves, nothing in TactEx looks (segmentation captures with the arm home, the probe
     # takes its frames once a step has settled), yet the camera's renders are ~3/4 of the rig's wall time
     # and every frame is decoded again downstream. Fast mode, which is for throughput, slows both streams
-    # during moves. The camera returns to its full rate on the first tick after the controller ends the
-    # move. The gel's stream follows the joints instead (pressed into an object the controller ends a move
-    # only after its 1.5 s settle timeout): slowed until they are at rest on two arm-state samples in a row,
+    # during moves. The camera returns to its full rate once the arm has rested `camera_rest_after_s` (0.3 s
+    # in fast mode). The gel's stream follows the joints instead (pressed into an object the controller ends
+    # a move only after its 1.5 s settle timeout): slowed until they are at rest on two arm-state samples in a row,
     # the rule the sim arm driver ends a move by, then one frame on that very sample, so the probe's wait
     # for a frame taken after settling costs nothing (at 5 Hz without it a press step held 0.4 s against
     # the dataset's 0.23 s, and lying strawberries crept out from under the pad), then the full rate.
