@@ -2,6 +2,10 @@
 
 mujoco.Renderer renders twice for colour plus depth; reading both buffers after one `mjr_render`
 halves the cost. Uses the public GL/mjr API (EGL under MUJOCO_GL=egl).
+
+A GL context's first `MjrContext` costs ~0.2-0.3 s on software GL; later ones, for any model, ~15 ms. So
+whoever builds one world after another (the rig on every scene load, dataset generators) passes one
+`GLContexts` to all of their cameras instead of letting each camera open its own context.
 """
 
 from __future__ import annotations
@@ -10,13 +14,33 @@ import mujoco
 import numpy as np
 
 
+class GLContexts:
+    """Offscreen GL contexts by size, shared by the cameras of successive worlds and freed together."""
+
+    def __init__(self) -> None:
+        self._contexts: dict[tuple[int, int], mujoco.GLContext] = {}
+
+    def get(self, width: int, height: int) -> mujoco.GLContext:
+        if (width, height) not in self._contexts:
+            self._contexts[width, height] = mujoco.GLContext(width, height)
+        return self._contexts[width, height]
+
+    def close(self) -> None:
+        for context in self._contexts.values():
+            context.free()
+        self._contexts.clear()
+
+
 class RgbdCamera:
-    def __init__(self, model: mujoco.MjModel, camera: str, width: int, height: int) -> None:
+    def __init__(self, model: mujoco.MjModel, camera: str, width: int, height: int,
+                 contexts: GLContexts | None = None) -> None:
+        """Renders in a context from `contexts` (kept open on `close`), or else in one of its own."""
         self.model, self.width, self.height = model, width, height
         self.camera_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, camera)
         if self.camera_id < 0:
             raise KeyError(f"no camera {camera!r} in the model")
-        self._gl = mujoco.GLContext(width, height)
+        self._owns_gl = contexts is None
+        self._gl = mujoco.GLContext(width, height) if contexts is None else contexts.get(width, height)
         self._gl.make_current()
         self._context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150)
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._context)
@@ -47,5 +71,7 @@ class RgbdCamera:
         return np.flipud(self._rgb).copy(), np.flipud(depth).copy()  # GL rows run bottom-up
 
     def close(self) -> None:
+        self._gl.make_current()
         self._context.free()
-        self._gl.free()
+        if self._owns_gl:
+            self._gl.free()

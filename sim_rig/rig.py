@@ -12,6 +12,7 @@ from schemas.base import Pose, Quaternion, Stamp, Vector3
 from schemas.rig import GenerateScene, SceneInfo, SceneList, SceneListQuery, SceneLoad, SceneReset, Truth, TruthObject
 from schemas.sensors import CameraIntrinsics, RgbdFrame
 from services.core import BadRequest, NotFound
+from sim_rig.camera import GLContexts
 from sim_rig.scene import Scene, generate
 from sim_rig.settings import SCENES_DIR, RigSettings
 from sim_rig.world import CAMERA_NAME, World
@@ -34,7 +35,8 @@ def scene_from_setting(value: str) -> Scene:
 class Rig:
     def __init__(self, settings: RigSettings) -> None:
         self.settings = settings
-        self.world = World(scene_from_setting(settings.scene))
+        self.gl = GLContexts()  # one context for every scene's camera: a new one costs ~0.3 s on each load
+        self.world = World(scene_from_setting(settings.scene), self.gl)
         self._wall_start = time.monotonic()
         self._sim_start = 0.0
         self.seq = 0
@@ -42,7 +44,7 @@ class Rig:
     # --- scene requests ------------------------------------------------------------------------
     def _replace(self, scene: Scene) -> SceneInfo:
         try:
-            world = World(scene)
+            world = World(scene, self.gl)
         except (ValueError, KeyError) as exc:
             raise BadRequest(f"cannot build scene: {exc}") from exc
         self.world.close()

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from sim_rig.camera import RgbdCamera
+from sim_rig.camera import GLContexts, RgbdCamera
 from sim_rig.devices import ARM_PREFIX, GEL_PAD_GEOM, ArmDevice, AudioDevice, TactileDevice
 from sim_rig.objects.builder import add_object
 from sim_rig.robots import load_spec
@@ -164,8 +164,10 @@ class ObjectTruth:
 class World:
     """Model + data of one scene. Not thread-safe: one owner steps, renders and reads it."""
 
-    def __init__(self, scene: Scene) -> None:
+    def __init__(self, scene: Scene, gl: GLContexts | None = None) -> None:
+        """`gl`: the GL contexts to render in (see `sim_rig.camera`); None: the camera opens its own."""
         self.scene = scene.resolve()
+        self._gl = gl
         self.spec = build_spec(self.scene)
         self.model = self.spec.compile()
         _tune_pad_pairs(self.model)
@@ -231,7 +233,7 @@ class World:
     def _clean_render(self, reuse: bool) -> tuple[np.ndarray, np.ndarray]:
         if self._camera is None:
             width, height = self.scene.camera.size
-            self._camera = RgbdCamera(self.model, CAMERA_NAME, width, height)
+            self._camera = RgbdCamera(self.model, CAMERA_NAME, width, height, self._gl)
         last = self._last_render
         if not (reuse and last is not None and self._surface_moved_m(last[2], last[3]) <= STILL_SURFACE_TOL_M):
             rgb, depth = self._camera.render(self.data)

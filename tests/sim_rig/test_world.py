@@ -239,3 +239,27 @@ def test_the_camera_renders_again_once_a_turning_object_s_surface_moves_a_tenth_
     assert (surface_mm / 1000 > STILL_SURFACE_TOL_M) is renders_again
     world.render_rgbd(noise=False)
     assert (world._last_render is not before) is renders_again
+
+
+def test_worlds_sharing_gl_contexts_render_what_worlds_with_their_own_do() -> None:
+    from sim_rig.camera import GLContexts
+
+    scenes = [generate(seed, 2) for seed in (0, 1)]
+    contexts = GLContexts()
+    shared, previous = [], None
+    try:
+        for scene in scenes:  # as the rig loads scenes: the new world renders, then the old one closes
+            world = World(scene, contexts)
+            shared.append(world.render_rgbd(noise=False))
+            if previous is not None:
+                previous.close()  # frees its model's resources, not the context the next world renders in
+            previous = world
+        shared.append(previous.render_rgbd(noise=False, reuse=False))
+        previous.close()
+    finally:
+        contexts.close()
+    for scene, (rgb, depth) in zip([*scenes, scenes[-1]], shared, strict=True):
+        own = World(scene)
+        own_rgb, own_depth = own.render_rgbd(noise=False)
+        own.close()
+        assert np.array_equal(rgb, own_rgb) and np.array_equal(depth, own_depth)
