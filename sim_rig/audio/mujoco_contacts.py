@@ -67,7 +67,12 @@ class ContactEventSource:
         self._inv_radius = np.where(curved, 1.0 / np.maximum(model.geom_size[:, 0], 1e-6), 0.0)
         self._default_radius = default_radius_m
         self._force = np.zeros(6)
+        self._timestep = model.opt.timestep
         self._steps = 0
+        # The last step's contact geoms (as bytes) and its rows with a listened geom. A step with the very same
+        # list has the same pairs, and `_active` holds them whichever way that step went: ~2 µs, not ~6-13.
+        self._last_geoms: bytes | None = None
+        self._last_rows = _NO_ROWS
         self._active: set[tuple[int, int]] = set()
         self._slides: dict[tuple[int, int], _Slide] = {}
         self._impacts: list[ContactEvent] = []
@@ -82,20 +87,26 @@ class ContactEventSource:
     def observe(self, data: mujoco.MjData, time_s: float | None = None) -> None:
         """Record this physics step's contacts (time defaults to the start of the step just taken)."""
         m = self.model
-        t = data.time - m.opt.timestep if time_s is None else time_s
+        t = data.time - self._timestep if time_s is None else time_s
         if self._window_start is None:
             self._window_start = t
-        ncon = data.ncon
-        pairs: dict[tuple[int, int], list[float]] = {}  # (listened geom, other) → [force, approach, slip]
-        geoms, rows = _NO_GEOMS, _NO_ROWS
-        if ncon:
-            geoms = np.asarray(data.contact.geom[:ncon])
-            listened = self._listen[geoms]
-            if listened.any():  # most steps: no listened geom touches anything (one cheap test, not a row search)
-                rows = np.flatnonzero(listened[:, 0] | listened[:, 1])
         self._steps += 1
-        if self._steps % SLIP_EVERY and self._unchanged(geoms, rows):
-            return  # the same pairs as last step: no impact possible; slip is sampled every SLIP_EVERY steps
+        geoms = data.contact.geom  # ncon × 2
+        same = geoms.tobytes()
+        if same == self._last_geoms:  # most steps: the contact list of the step before, geom for geom
+            rows = self._last_rows
+            if self._steps % SLIP_EVERY or not rows.size:
+                return  # its pairs are the active ones: no impact possible; slip is sampled every SLIP_EVERY steps
+        else:
+            rows = _NO_ROWS
+            if len(geoms):
+                listened = self._listen[geoms]
+                if listened.any():  # mostly no listened geom touches anything (one cheap test, not a row search)
+                    rows = np.flatnonzero(listened[:, 0] | listened[:, 1])
+            self._last_geoms, self._last_rows = same, rows
+            if self._steps % SLIP_EVERY and self._unchanged(geoms, rows):
+                return
+        pairs: dict[tuple[int, int], list[float]] = {}  # (listened geom, other) → [force, approach, slip]
         if rows.size:
             rel_n, rel_t = self._relative_velocity(data, rows)
             for r, vn, vt in zip(rows.tolist(), rel_n.tolist(), rel_t.tolist(), strict=True):

@@ -23,7 +23,9 @@ XML = """
 """
 
 
-def simulate(steps: int = 200, control_every: int = 10, slide_speed: float = 0.3):
+def simulate(steps: int = 200, control_every: int = 10, slide_speed: float = 0.3, forget: bool = False):
+    """The ball's drop and the block's slide as events; `forget`: drop the memory of the last step's contact
+    list before each step, so every step takes the full path."""
     model = mujoco.MjModel.from_xml_string(XML)
     data = mujoco.MjData(model)
     data.qvel[6] = slide_speed  # push the block along x
@@ -31,6 +33,8 @@ def simulate(steps: int = 200, control_every: int = 10, slide_speed: float = 0.3
     events = []
     for k in range(steps):
         mujoco.mj_step(model, data)
+        if forget:
+            source._last_geoms = None
         source.observe(data)
         if k % control_every == control_every - 1:
             events += source.pop_events(control_every * model.opt.timestep)
@@ -55,6 +59,12 @@ def test_a_sliding_block_scrapes_once_per_control_step() -> None:
     assert np.median([e.normal_force_n for e in scrapes]) == pytest.approx(0.1 * 9.81, rel=0.2)
     starts = [e.time_s for e in scrapes]
     assert np.allclose(np.diff(starts), 0.01)  # contiguous segments: one continuous slide
+
+
+def test_a_step_with_the_last_step_s_contact_list_gives_what_the_full_path_gives() -> None:
+    remembered, full = simulate(400), simulate(400, forget=True)
+    assert len(remembered) >= 5 and {e.kind for e in remembered} == {"impact", "scrape"}
+    assert remembered == full
 
 
 def test_extracted_events_render() -> None:
