@@ -23,9 +23,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from ctypes import c_int
 from dataclasses import dataclass
 from typing import Literal
 
+import daqp
 import mink
 import mujoco
 import numpy as np
@@ -329,8 +331,8 @@ class CartesianController:
         # While moving the posture pulls towards home; at the end it targets the present command so it
         # cannot bias where the site comes to rest.
         self._posture.set_target(self._home if moving else config.q)
-        velocity = mink.solve_ik(config, [self._frame, self._posture], dt, self.solver, damping=1e-4,
-                                 limits=self._ik_limits)
+        velocity = _solve_ik(config, [self._frame, self._posture], dt, self.solver, damping=1e-4,
+                             limits=self._ik_limits)
         config.integrate_inplace(velocity, dt)
         return _pose_error(config.get_transform_frame_to_world(self.site, "site"), reference)
 
@@ -365,7 +367,7 @@ class CartesianController:
         dist = angle = math.inf
         for _ in range(iterations):
             posture.set_target(probe.q)  # regularise only: no pull away from the goal
-            velocity = mink.solve_ik(probe, [frame, posture], 1.0, self.solver, damping=1e-4, limits=limits)
+            velocity = _solve_ik(probe, [frame, posture], 1.0, self.solver, damping=1e-4, limits=limits)
             probe.integrate_inplace(velocity, 1.0)
             dist, angle = _pose_error(probe.get_transform_frame_to_world(self.site, "site"), goal)
             if dist < self.position_tol and angle < self.orientation_tol:
@@ -403,7 +405,34 @@ def _profile(distance: float, angle: float, limits: MotionLimits) -> TrapezoidPr
     return TrapezoidProfile(speed, accel)
 
 
+# The IK runs every 4 ms control step of every move (two per rig tick), so its Python overhead is much of the rig's
+# time while the arm moves. The two helpers below give bit for bit what mink gives (tests/sim_rig/control), faster.
+
+def _solve_ik(config: mink.Configuration, tasks: Sequence[mink.Task], dt: float, solver: str, damping: float,
+              limits: Sequence[mink.Limit]) -> np.ndarray:
+    """`mink.solve_ik`; with DAQP, the QP `mink.build_ik` gives goes to `daqp.solve` as qpsolvers would send it,
+    without qpsolvers' checks and mink's limit check (it only warns): ~200 µs, not ~270."""
+    if solver != "daqp":
+        return mink.solve_ik(config, tasks, dt, solver, damping=damping, limits=limits)
+    problem = mink.build_ik(config, tasks, dt, damping, limits)
+    h = problem.h
+    x, _, exitflag, _ = daqp.solve(problem.P, problem.q, problem.G, h, np.full(h.size, -1e30), np.zeros(h.size, c_int))
+    if exitflag <= 0:
+        raise mink.NoSolutionFound(solver)
+    return x / dt
+
+
 def _pose_error(actual: mink.SE3, target: mink.SE3) -> tuple[float, float]:
-    dist = float(np.linalg.norm(actual.translation() - target.translation()))
-    angle = float(np.linalg.norm((target.rotation().inverse() @ actual.rotation()).log()))
-    return dist, angle
+    """Distance and angle from `target` to `actual`: the norm of mink's `(target⁻¹ ∘ actual).log()` by the same
+    MuJoCo calls, without building its objects (~12 µs, not ~30)."""
+    a, t = actual.wxyz_xyz, target.wxyz_xyz
+    dist = float(np.linalg.norm(a[4:] - t[4:]))
+    inverse, q = np.empty(4), np.empty(4)
+    mujoco.mju_negQuat(inverse, t[:4])
+    mujoco.mju_mulQuat(q, inverse, a[:4])
+    q *= np.sign(q[0])
+    axis = q[1:]
+    norm = mujoco.mju_normalize3(axis)
+    if norm < 1e-10:  # mink's epsilon for float64
+        return dist, 0.0
+    return dist, float(np.linalg.norm(2 * np.arctan2(norm, q[0]) * axis))

@@ -156,3 +156,26 @@ def test_refusals_survive_pickling() -> None:
     assert isinstance(outside, WorkspaceError) and "outside the workspace" in str(outside)
     stuck = pickle.loads(pickle.dumps(UnreachableError("arm", "did not converge", 0.002, 0.1)))
     assert isinstance(stuck, UnreachableError) and str(stuck).startswith("arm: did not converge (left 2.00 mm")
+
+
+def test_the_lean_ik_step_and_pose_error_give_mink_s_numbers_bit_for_bit() -> None:
+    from sim_rig.control.cartesian import _pose_error, _solve_ik
+
+    model, data, ctrl = _rig("ufactory_850")
+    config, tasks, limits = ctrl._config, [ctrl._frame, ctrl._posture], ctrl._ik_limits
+    rng = np.random.default_rng(0)
+    home = ctrl.site_pose(measured=False)
+    for _ in range(50):  # targets around home, some far enough to meet the velocity limits
+        offset = mink.SE3.from_rotation_and_translation(mink.SO3.exp(rng.normal(size=3) * 0.2),
+                                                        rng.normal(size=3) * rng.choice([1e-4, 1e-2, 0.2]))
+        ctrl._frame.set_target(home @ offset)
+        ctrl._posture.set_target(config.q)
+        ours = _solve_ik(config, tasks, ctrl.control_dt, "daqp", damping=1e-4, limits=limits)
+        theirs = mink.solve_ik(config, tasks, ctrl.control_dt, "daqp", damping=1e-4, limits=limits)
+        assert np.array_equal(ours, theirs)
+        config.integrate_inplace(ours, ctrl.control_dt)
+        actual, target = config.get_transform_frame_to_world(ctrl.site, "site"), home @ offset
+        dist = float(np.linalg.norm(actual.translation() - target.translation()))
+        angle = float(np.linalg.norm((target.rotation().inverse() @ actual.rotation()).log()))
+        assert _pose_error(actual, target) == (dist, angle)
+    assert _pose_error(home, home) == (0.0, 0.0)
