@@ -11,7 +11,7 @@ from pydantic_settings import BaseSettings, SettingsConfigDict
 from services.arm.backends.sim import SimConfig
 
 SCENES_DIR = Path(__file__).parent / "scenes"
-FAST_CAMERA_HZ_MOVING, FAST_TACTILE_HZ_MOVING = 2.0, 1.0  # fast mode's defaults while the arm moves
+FAST_CAMERA_HZ_MOVING, FAST_TACTILE_HZ_MOVING = 1.0, 1.0  # fast mode's defaults while the arm moves
 REALTIME_CAMERA_HZ, FAST_CAMERA_HZ = 30.0, 10.0  # the camera's default rate with the arm at rest, per mode
 REALTIME_TACTILE_HZ, FAST_TACTILE_HZ = 30.0, 10.0  # the gel's default rate with the arm at rest, per mode
 FAST_CAMERA_REST_AFTER_S = 0.3  # fast mode: the camera's rest rate starts once the arm has rested this long
@@ -58,9 +58,10 @@ class RigSettings(BaseSettings):
     # 1 Hz, not 5: a press step lasts ~0.24 s, so at 5 Hz most steps also sent a frame just before the
     # settling one that no one read, yet it was rendered (~10 ms of the rig's wall time), relayed and
     # judged for contact. Scenarios Sc1-Sc4, 2 scenes each, run alternately: 2.39 / 2.49 → 2.18 / 2.24 s per
-    # object of wall time.
+    # object of wall time. The camera's moving rate went from 2 Hz to 1 as well: each of those frames is a fresh
+    # render (~15 ms), by estimate ~8 % of the rig's time in the scenarios. 2.11 / 2.36 → 2.06 / 2.03 s per object.
     camera_hz_moving: float | None = Field(None, gt=0, description="camera rate while the arm moves; unset: "
-                                           "camera_hz in realtime mode, 2 in fast mode")
+                                           "camera_hz in realtime mode, 1 in fast mode")
     # The probe rests ~0.05 s between its steps. At the rest rate each of those rests sent a camera frame,
     # rendered anew (the arm had moved), relayed and routed, with no reader: fast mode waits 0.3 s first.
     camera_rest_after_s: float | None = Field(None, ge=0, description="the camera takes its rest rate once the "

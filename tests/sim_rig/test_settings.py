@@ -13,7 +13,7 @@ def test_realtime_keeps_full_rates_while_moving() -> None:
 
 def test_fast_mode_slows_the_frames_while_moving_and_at_rest() -> None:
     settings = RigSettings(mode="fast")
-    assert settings.camera_hz_moving == 2.0 and settings.tactile_hz_moving == 1.0
+    assert settings.camera_hz_moving == 1.0 and settings.tactile_hz_moving == 1.0
     assert settings.camera_hz == 10.0 and settings.tactile_hz == 10.0
     assert RigSettings(mode="fast", camera_hz=30.0).camera_hz == 30.0
     assert RigSettings(mode="fast", tactile_hz=30.0).tactile_hz == 30.0
