@@ -1,4 +1,5 @@
-"""Rig benchmark: camera and tactile frame rates, the probe's real-time factor, one press's wall time.
+"""Rig benchmark: camera and tactile frame rates, the probe's real-time factor, one press's wall time, the
+wall time of a rig tick with the arm at rest and moving.
 
     python -m benchmarks.rig        # or: make bench-rig
 
@@ -52,6 +53,27 @@ def press_wall_s(world: World, repeats: int = 5) -> float:
     return float(np.median(times))
 
 
+TICK_S = 0.008  # the rig's default control_dt_s
+MOVE_TARGETS = ([0.30, -0.10, 0.25], [0.35, -0.20, 0.30], [0.25, -0.30, 0.20])  # transit moves above the table
+
+
+def tick_ms(world: World, moving: bool, ticks: int = 300) -> float:
+    """Wall ms of one rig tick of world time (controller, physics, contact audio; no rendering): with the arm at
+    rest, or on transit moves, where the IK runs every 4 ms control step."""
+    from sim_rig.control.cartesian import tool_down
+
+    controller, spent, done, i = world.arm.controller, 0.0, 0, 0
+    while done < ticks:
+        if moving and controller.done:
+            controller.move_to(tool_down(MOVE_TARGETS[i % len(MOVE_TARGETS)]))
+            i += 1
+        started = time.perf_counter()
+        world.step(TICK_S)
+        spent += time.perf_counter() - started
+        done += 1
+    return 1000 * spent / ticks
+
+
 def main() -> int:
     world = World(scene_from_setting("fruit_market"))
     world.settle(0.5)
@@ -75,13 +97,20 @@ def main() -> int:
         "probe_wall_s": round(probe_wall, 2),
         "press_s": round(press_wall_s(world), 3),
     }
+    # last, since they move the arm: transit moves from the pressed pose, then at rest where the last one ended
+    figures["move_tick_ms"] = round(tick_ms(world, moving=True), 3)
+    while not world.arm.controller.done:
+        world.step(TICK_S)
+    figures["rest_tick_ms"] = round(tick_ms(world, moving=False), 3)
     passed = {k: (figures[k] < v if k == "press_s" else figures[k] >= v) for k, v in TARGETS.items()}
     rows = [("metric", "measured", "target", "result"),
             ("RGB-D frames/s (640x480, noise on)", f"{figures['rgbd_fps']}", ">= 60", ""),
             ("tactile frames/s (512x512, in contact)", f"{figures['tactile_fps']}", ">= 50", ""),
             ("probe real-time factor (fast mode)", f"{figures['probe_rtf']}x", ">= 5x", ""),
             ("  probe: simulated / wall s", f"{figures['probe_sim_s']} / {figures['probe_wall_s']}", "", "info"),
-            ("one 8-frame press, tactile work (s)", f"{figures['press_s']}", "< 0.5", "")]
+            ("one 8-frame press, tactile work (s)", f"{figures['press_s']}", "< 0.5", ""),
+            ("rig tick (8 ms simulated), arm at rest / moving (wall ms)",
+             f"{figures['rest_tick_ms']} / {figures['move_tick_ms']}", "", "info")]
     for i, key in enumerate(["rgbd_fps", "tactile_fps", "probe_rtf"], start=1):
         rows[i] = (*rows[i][:3], "PASS" if passed[key] else "FAIL")
     rows[5] = (*rows[5][:3], "PASS" if passed["press_s"] else "FAIL")
