@@ -4,8 +4,8 @@ mujoco.Renderer renders twice for colour plus depth; reading both buffers after 
 halves the cost. Uses the public GL/mjr API (EGL under MUJOCO_GL=egl).
 
 A GL context's first `MjrContext` costs ~0.2-0.3 s on software GL; later ones, for any model, ~15 ms. So
-whoever builds one world after another (the rig on every scene load, dataset generators) passes one
-`GLContexts` to all of their cameras instead of letting each camera open its own context.
+whoever builds one world after another (the rig, on every scene load) passes one `GLContexts` to all of
+their cameras instead of letting each camera open its own context.
 """
 
 from __future__ import annotations

@@ -35,7 +35,7 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a[:, [1, 2, 0]] * b[:, [2, 0, 1]] - a[:, [2, 0, 1]] * b[:, [1, 2, 0]]
 
 
-_NO_GEOMS, _NO_ROWS = np.empty((0, 2), dtype=np.int32), np.empty(0, dtype=np.int64)
+_NO_ROWS = np.empty(0, dtype=np.int64)
 SLIP_EVERY = 4  # physics steps between slip samples of a contact that persists (the mean is what counts)
 
 
@@ -70,7 +70,7 @@ class ContactEventSource:
         self._timestep = model.opt.timestep
         self._steps = 0
         # The last step's contact geoms (as bytes) and its rows with a listened geom. A step with the very same
-        # list has the same pairs, and `_active` holds them whichever way that step went: ~2 µs, not ~6-13.
+        # list has the same pairs, and `_active` holds them whichever way that step went: ~3.5 µs, not ~14.
         self._last_geoms: bytes | None = None
         self._last_rows = _NO_ROWS
         self._active: set[tuple[int, int]] = set()

@@ -411,7 +411,7 @@ def _profile(distance: float, angle: float, limits: MotionLimits) -> TrapezoidPr
 def _solve_ik(config: mink.Configuration, tasks: Sequence[mink.Task], dt: float, solver: str, damping: float,
               limits: Sequence[mink.Limit]) -> np.ndarray:
     """`mink.solve_ik`; with DAQP, the QP `mink.build_ik` gives goes to `daqp.solve` as qpsolvers would send it,
-    without qpsolvers' checks and mink's limit check (it only warns): ~200 µs, not ~270."""
+    without qpsolvers' checks and mink's limit check (it only warns): ~135 µs against ~170 (timeit)."""
     if solver != "daqp":
         return mink.solve_ik(config, tasks, dt, solver, damping=damping, limits=limits)
     problem = mink.build_ik(config, tasks, dt, damping, limits)
