@@ -32,6 +32,13 @@ from sim_rig.segmentation import TruthMasksResponder
 from sim_rig.settings import RigSettings
 from sim_rig.settle import SettleWatch
 
+# A request reaches the loop as a callback that starts its handler as a task, which runs only on the loop's
+# next iteration; a move the tick just ended resumes its handler a few callbacks later. Yielding once per tick
+# made each of them wait a whole tick per hop. From the arm's move request to its handler, median over the 88
+# press and search steps of one scene per scenario: 8.7 ms with one yield, 5.5 with three (~3 of it is the
+# trip over the router). An idle yield costs ~4 µs against a ~1-3 ms tick.
+FAST_YIELDS_PER_TICK = 3
+
 
 async def main(node: Node, settings: RigSettings | None = None) -> None:
     settings = settings or RigSettings()
@@ -109,5 +116,8 @@ async def main(node: Node, settings: RigSettings | None = None) -> None:
         if due(now, last["truth"], settings.truth_hz):
             truth.put(rig.truth())
             last["truth"] = now
-        # realtime: wait for the wall clock; fast: only yield so requests are answered between ticks
-        await asyncio.sleep(max(rig.wall_lead_s(), 0.0) if settings.mode == "realtime" else 0)
+        if settings.mode == "realtime":  # wait for the wall clock
+            await asyncio.sleep(max(rig.wall_lead_s(), 0.0))
+        else:  # only yield, so requests are answered between ticks
+            for _ in range(FAST_YIELDS_PER_TICK):
+                await asyncio.sleep(0)
