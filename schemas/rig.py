@@ -110,6 +110,9 @@ class RigArmMove(Message):
     speed_mps: float | None = Field(None, gt=0, le=1.0, description="None: the controller's working speed")
     accel_mps2: float | None = Field(None, gt=0, description="TCP acceleration; None: the controller's working "
                                      "acceleration (capped at the arm's maximum)")
+    joint_speed_scale: float | None = Field(None, gt=0, le=1.0, description="a joint move's speed and "
+                                            "acceleration, as a fraction of each joint's limits; None: the "
+                                            "controller's default (0.3)")
     timeout_s: float = Field(30.0, gt=0)
 
     @model_validator(mode="after")

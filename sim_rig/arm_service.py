@@ -7,7 +7,6 @@ a 2 s move takes a fraction of that in wall time.
 from __future__ import annotations
 
 import asyncio
-import dataclasses
 from collections.abc import Callable
 
 import numpy as np
@@ -20,12 +19,23 @@ from services.core import BadRequest, Conflict, RequestTimeout
 from sim_rig.control.cartesian import tool_down
 from sim_rig.control.errors import MotionError
 from sim_rig.devices import pad_wrench
+from sim_rig.robots import MotionLimits
 from sim_rig.world import World
 
 
 def _pose(position: np.ndarray, wxyz: np.ndarray) -> Pose:
     return Pose(position=Vector3(x=float(position[0]), y=float(position[1]), z=float(position[2])),
                 orientation=Quaternion(w=float(wxyz[0]), x=float(wxyz[1]), y=float(wxyz[2]), z=float(wxyz[3])))
+
+
+def _limits(working: MotionLimits, speed_mps: float | None, accel_mps2: float | None) -> MotionLimits:
+    """A move's limits: the request's linear speed and acceleration. One asked faster than the working limits
+    also turns that much faster (the controller caps both at the arm's maxima): at the working 1 rad/s, the
+    probe's 0.5 m/s transit from home to an object ~100° round the base took ~2 s for the turn alone. Slower
+    requests (search and press steps) keep the working rotation limits."""
+    speed, accel = speed_mps or working.linear_speed, accel_mps2 or working.linear_accel
+    return MotionLimits(speed, accel, working.angular_speed * max(1.0, speed / working.linear_speed),
+                        working.angular_accel * max(1.0, accel / working.linear_accel))
 
 
 class ArmService:
@@ -54,12 +64,10 @@ class ArmService:
             if request.pose is not None:
                 p, q = request.pose.position, request.pose.orientation
                 target = tool_down([p.x, p.y, p.z]) if request.tool_down else [p.x, p.y, p.z, q.w, q.x, q.y, q.z]
-                limits = dataclasses.replace(controller.limits,
-                                             linear_speed=request.speed_mps or controller.limits.linear_speed,
-                                             linear_accel=request.accel_mps2 or controller.limits.linear_accel)
-                controller.move_to(target, limits=limits)
+                controller.move_to(target, limits=_limits(controller.limits, request.speed_mps, request.accel_mps2))
             else:
-                controller.move_joints(request.joints)
+                scale = {} if request.joint_speed_scale is None else {"speed_scale": request.joint_speed_scale}
+                controller.move_joints(request.joints, **scale)
         except MotionError as exc:
             raise BadRequest(str(exc), details={"reason": type(exc).__name__}) from exc
         started = self.world.time

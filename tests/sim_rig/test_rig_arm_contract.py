@@ -76,6 +76,34 @@ async def test_a_move_may_ask_for_its_own_acceleration(rig: None, node: Node) ->
     assert durations[3.0] < durations[None] - 0.2
 
 
+async def test_a_faster_move_also_turns_faster(rig: None, node: Node) -> None:
+    """90° round the base at 0.35 m radius, tool down (so its heading turns 90° too): at the working 0.25 m/s
+    the turn's 1 rad/s bounds the move (~1.9 s), at 0.5 m/s and 2 m/s² the turn may go at 2 rad/s and 6 rad/s²
+    (~1.0 s). A slower move than the working speed keeps the working turn."""
+    start, turned = above(0.35, 0.0, 0.25), above(0.0, -0.35, 0.25)
+    durations = {}
+    for speed, accel in ((None, None), (0.5, 2.0)):
+        await node.call(RIG_ARM_MOVE, RigArmMove(pose=start, tool_down=True), arm="main")
+        moved = await node.call(RIG_ARM_MOVE, RigArmMove(pose=turned, tool_down=True, speed_mps=speed,
+                                                         accel_mps2=accel), arm="main")
+        assert moved.completed and abs(moved.tcp.position.y + 0.35) < 0.001
+        durations[speed] = moved.duration_s
+    assert durations[0.5] < 0.65 * durations[None]
+
+
+async def test_a_joint_move_may_ask_for_its_own_speed(rig: None, node: Node) -> None:
+    """The move home from 90° round the base: at 0.6 of the joints' limits well under the default 0.3's time."""
+    home = [0.0, -0.0585, -0.5302, 0.0, -0.4717, 0.0]
+    turned = [-1.5708, -0.0585, -0.5302, 0.0, -0.4717, 0.0]
+    durations = {}
+    for scale in (None, 0.6):
+        await node.call(RIG_ARM_MOVE, RigArmMove(joints=turned), arm="main")
+        moved = await node.call(RIG_ARM_MOVE, RigArmMove(joints=home, joint_speed_scale=scale), arm="main")
+        assert moved.completed
+        durations[scale] = moved.duration_s
+    assert durations[0.6] < 0.75 * durations[None]
+
+
 async def test_out_of_workspace_is_refused_with_a_typed_error(rig: None, node: Node) -> None:
     with pytest.raises(BadRequest, match="WorkspaceError|workspace") as info:
         await node.call(RIG_ARM_MOVE, RigArmMove(pose=above(1.5, 0.0, 0.2)), arm="main")

@@ -29,6 +29,10 @@ class SimConfig(BaseSettings):
 
     accel_mps2: float = Field(1.0, gt=0, description="the rig controller's working TCP acceleration")
     still_rad_s: float = Field(2e-3, gt=0, description="joints slower than this count as at rest")
+    # At the rig's default 0.3 the move home from an object ~100° round the base took ~2 s of simulated time,
+    # once per analysis job.
+    home_speed_scale: float = Field(0.6, gt=0, le=1.0, description="the joint move home: its speed and "
+                                    "acceleration as a fraction of each joint's limits (uFactory 850: 180°/s)")
     move_timeout_s: float = Field(60.0, gt=0, description="wall seconds a rig move may take")
     start_timeout_s: float = Field(30.0, gt=0)
 
@@ -68,7 +72,8 @@ class SimDriver(ArmDriver):
         return await self._run(request, start.stamp.t + expected)
 
     async def home(self) -> Pose:
-        request = RigArmMove(joints=list(self.settings.home_joints_rad), timeout_s=self.config.move_timeout_s)
+        request = RigArmMove(joints=list(self.settings.home_joints_rad), joint_speed_scale=self.config.home_speed_scale,
+                             timeout_s=self.config.move_timeout_s)
         return await self._run(request, None)
 
     async def _run(self, request: RigArmMove, settle_after: float | None) -> Pose:
