@@ -78,8 +78,8 @@ async def test_a_move_may_ask_for_its_own_acceleration(rig: None, node: Node) ->
 
 async def test_a_faster_move_also_turns_faster(rig: None, node: Node) -> None:
     """90° round the base at 0.35 m radius, tool down (so its heading turns 90° too): at the working 0.25 m/s
-    the turn's 1 rad/s bounds the move (~1.9 s), at 0.5 m/s and 2 m/s² the turn may go at 2 rad/s and 6 rad/s²
-    (~1.0 s). A slower move than the working speed keeps the working turn."""
+    the turn's 1 rad/s bounds the move (2.37 s with its settling, when written), at 0.5 m/s and 2 m/s² the turn
+    may go at 2 rad/s and 6 rad/s² (1.39 s). A slower move than the working speed keeps the working turn."""
     start, turned = above(0.35, 0.0, 0.25), above(0.0, -0.35, 0.25)
     durations = {}
     for speed, accel in ((None, None), (0.5, 2.0)):
@@ -92,7 +92,8 @@ async def test_a_faster_move_also_turns_faster(rig: None, node: Node) -> None:
 
 
 async def test_a_joint_move_may_ask_for_its_own_speed(rig: None, node: Node) -> None:
-    """The move home from 90° round the base: at 0.6 of the joints' limits well under the default 0.3's time."""
+    """The move home from 90° round the base: at 0.6 of the joints' limits 1.08 s against the default 0.3's 1.86
+    (when written)."""
     home = [0.0, -0.0585, -0.5302, 0.0, -0.4717, 0.0]
     turned = [-1.5708, -0.0585, -0.5302, 0.0, -0.4717, 0.0]
     durations = {}
