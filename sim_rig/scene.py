@@ -118,6 +118,9 @@ class Scene(_Model):
     gelsight_setup: Literal["A", "B"] = Field(
         "B", description="the GelSight build (sim_rig.tactile.config.SETUPS): B, the sensor the shipped hardness"
                          " model is fine-tuned for; A, the pretraining datasets' sensor")
+    contact_mic: bool = Field(
+        True, description="a contact microphone on the GelSight's pad (sim_rig.devices.AudioDevice); TactEx's "
+                          "own rig has none (and its synthesis was 11 % of the rig's samples in the scenarios)")
     objects: list[SceneObject] = Field(default_factory=list)
 
     def resolve(self) -> Scene:

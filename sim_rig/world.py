@@ -185,7 +185,8 @@ class World:
                 hardness = {o.name: float(o.shore00) for o in self.scene.objects}
                 self.tactile = TactileDevice(self.model, self.data, hardness, SETUPS[self.scene.gelsight_setup](),
                                              seed=self.scene.seed)
-                self.audio = AudioDevice(self.model, hardness, seed=self.scene.seed)
+                if self.scene.contact_mic:
+                    self.audio = AudioDevice(self.model, hardness, seed=self.scene.seed)
         mujoco.mj_forward(self.model, self.data)
         self._camera: RgbdCamera | None = None
         self._last_render: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None  # rgb, depth, poses

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -82,6 +82,12 @@ def _generated(seed: int, n: int, accept, kinds: list[str] | None = None) -> Sce
 
 
 def build(scenario: str, seed: int) -> ScenarioCase:
+    """Scenario `scenario`'s case `seed`, on TactEx's rig: camera, arm and GelSight, no microphone."""
+    case = _case(scenario, seed)
+    return replace(case, scene=case.scene.model_copy(update={"contact_mic": False}))
+
+
+def _case(scenario: str, seed: int) -> ScenarioCase:
     rng = np.random.default_rng([seed, SCENARIOS.index(scenario)])
     prop = str(rng.choice(list(ADJECTIVE)))
     if scenario == "Sc1":

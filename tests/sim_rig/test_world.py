@@ -263,3 +263,13 @@ def test_worlds_sharing_gl_contexts_render_what_worlds_with_their_own_do() -> No
         own_rgb, own_depth = own.render_rgbd(noise=False)
         own.close()
         assert np.array_equal(rgb, own_rgb) and np.array_equal(depth, own_depth)
+
+
+def test_a_scene_without_the_contact_mic_has_the_gel_but_no_audio_and_the_same_physics() -> None:
+    scene = Scene(seed=2, objects=[SceneObject(kind="lime", x=-0.1, y=-0.45)])
+    heard, deaf = World(scene), World(scene.model_copy(update={"contact_mic": False}))
+    assert heard.audio is not None and heard.tactile is not None
+    assert deaf.audio is None and deaf.tactile is not None
+    for world in (heard, deaf):
+        world.step(0.2)
+    np.testing.assert_array_equal(heard.data.qpos, deaf.data.qpos)  # the mic only listens

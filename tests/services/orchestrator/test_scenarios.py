@@ -29,6 +29,7 @@ def test_cases_follow_table_1_and_a_perfect_answer_passes(scenario: str) -> None
     for seed in range(3):
         case = build(scenario, seed)
         assert len(case.targets) == {"Sc1": 1, "Sc2": 2, "Sc3": 3, "Sc4": 5}[scenario]
+        assert not case.scene.contact_mic  # TactEx's rig: camera, arm and GelSight
         got = grade(case, perfect_answer(case))
         assert got.success and got.ol_sr == 1.0, (case.question, got.failures)
 
