@@ -52,5 +52,7 @@ async def test_contact_on_the_first_search_step_searches_again_from_higher_up(bu
     # Aimed 4 mm low, the search starts 2 mm inside the cube: it backs off 5 mm and finds the same contact as
     # when aimed right (a 1 mm staircase from a different start: within one step), not 2 mm in.
     assert low.contact_pose.position.z == pytest.approx(fair.contact_pose.position.z, abs=0.0011)
-    # without the second search it would have ended ~3 steps (~0.75 s) sooner than the fair one; with it, later
-    assert low.duration_s > fair.duration_s + 0.2, (low.duration_s, fair.duration_s)
+    # Without the second search it would have ended ~3 steps (~0.75 s) sooner than the fair one; with it, later:
+    # by 0.12-1.08 s in six runs (a staircase from another start may take a step more or fewer, and in fast mode
+    # each wall-clock hop's simulated time varies with the load).
+    assert low.duration_s > fair.duration_s, (low.duration_s, fair.duration_s)
