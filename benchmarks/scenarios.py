@@ -31,7 +31,7 @@ from schemas.rig import SceneLoad
 from schemas.topics import JOB_GET, JOB_SUBMIT, RIG_SCENE_LOAD
 from services.core import reports as results
 from services.core.stack import TACTEX, local_stack
-from services.orchestrator.scenarios import SCENARIOS, Grade, ScenarioCase, build, grade
+from services.orchestrator.scenarios import SCENARIOS, Grade, ScenarioCase, build, grade, reading_errors
 
 STAGES = ("centroid_s", "tactile_collection_s", "movement_s", "tactile_prediction_s", "rest_s", "total_s")
 TARGET_SL = {"Sc1": 0.95, "Sc2": 0.95, "Sc3": 0.95, "Sc4": 0.90}
@@ -100,6 +100,7 @@ def summarise(grades: dict[str, list[Grade]], times: dict, pressed: dict, args: 
         "robot_s_per_object": round(robot_total / objects, 2) if objects else None,
         "latency": {s: {clock: {k: round(statistics.mean([t[k] for t in times[s][clock]]), 3) if times[s][clock]
                                 else None for k in STAGES} for clock in ("wall", "robot")} for s in SCENARIOS},
+        "reading_error_by_band": reading_errors([g for gs in grades.values() for g in gs]),
         "scenes_per_scenario": args.scenes, "seed": args.seed, "segmentation": args.segmentation,
         "failures": {s: [f"seed {g.seed}: {'; '.join(g.failures)}" for g in gs if not g.success]
                      for s, gs in grades.items()},
@@ -119,13 +120,18 @@ def summarise(grades: dict[str, list[Grade]], times: dict, pressed: dict, args: 
                          *(_mean_std([t[stage] for t in times[s][clock]]) for s in SCENARIOS), ""))
     rows.append(("objects pressed (succeeded trials)", *(str(sum(pressed[s])) for s in SCENARIOS), ""))
     print(results.format_table(rows))
+    bands = [("true Shore 00", "readings", "mean error", "RMSE")]
+    bands += [(b["band"], str(b["n"]), f"{b['mean_error']:+.2f}", f"{b['rmse']:.2f}")
+              for b in figures["reading_error_by_band"]]
+    print(results.format_table(bands))
     print(f"wall s per object {figures['wall_s_per_object']} (target <= {TARGET_WALL_PER_OBJECT_S:g}); "
           f"robot s per object {figures['robot_s_per_object']} (target <= {TARGET_ROBOT_PER_OBJECT_S:g})")
     notes = (f"{args.scenes} generated scenes per scenario (seeds {args.seed}…{args.seed + args.scenes - 1}), "
              f"segmentation backend `{args.segmentation}`, rig in fast mode, camera calibrated by `tactex calibrate "
              f"--poses 40`. Latencies: mean±std over the succeeded trials; robot time counts the arm's stages in "
              f"simulated time. Wall s per object {figures['wall_s_per_object']}, robot s per object "
-             f"{figures['robot_s_per_object']}.")
+             f"{figures['robot_s_per_object']}.\n\nThe hardness readings against rig truth, every target found where "
+             f"it is, all scenarios (measured minus true Shore 00):\n\n{results.markdown_table(bands)}")
     results.save("scenarios", rows, figures, notes)
     return figures
 

@@ -18,6 +18,14 @@ def format_table(rows: list[tuple[str, ...]]) -> str:
     return "\n".join(lines)
 
 
+def markdown_table(rows: list[tuple[str, ...]]) -> str:
+    """`rows` (the first the header) as a markdown table."""
+    header, body = rows[0], rows[1:]
+    table = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    table += ["| " + " | ".join(cell.replace("|", "\\|") for cell in row) + " |" for row in body]
+    return "\n".join(table)
+
+
 def command_line() -> str:
     """How this process was started, as a user would type it."""
     program = Path(sys.argv[0]).name
@@ -28,12 +36,9 @@ def save(name: str, rows: list[tuple[str, ...]], figures: dict, notes: str = "")
     """Write `docs/results/<name>.md` (table, command, machine) and `<name>.json` (the figures)."""
     RESULTS_DIR.mkdir(parents=True, exist_ok=True)
     command = command_line()
-    header, body = rows[0], rows[1:]
-    table = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    table += ["| " + " | ".join(cell.replace("|", "\\|") for cell in row) + " |" for row in body]
     machine = f"{platform.machine()}, {platform.python_implementation()} {platform.python_version()}"
     text = [f"# {name}", "", f"Command: `{command}`  ", f"Run: {time.strftime('%Y-%m-%d %H:%M %Z')} on {machine}",
-            "", *table, ""]
+            "", markdown_table(rows), ""]
     if notes:
         text += [notes, ""]
     (RESULTS_DIR / f"{name}.md").write_text("\n".join(text))

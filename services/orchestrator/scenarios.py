@@ -33,6 +33,7 @@ def position_tolerance_m(obj: SceneObject) -> float:
     """... or within half its footprint: a curved banana's visible centroid is ~40 mm from its origin."""
     return max(POSITION_TOLERANCE_M, 0.5 * obj.footprint_radius_m())
 HARDNESS_TOLERANCE = 15.0  # Shore 00: "measured" means a sane value, not a model benchmark (paper §2.5)
+SHORE_BANDS = ((0.0, 40.0), (40.0, 60.0), (60.0, 75.0), (75.0, 85.0), (85.0, 100.0))  # true Shore 00, for the errors
 
 
 @dataclass(frozen=True)
@@ -53,6 +54,7 @@ class Grade:
     succeeded: int
     extreme_right: bool | None
     failures: list[str] = field(default_factory=list)
+    readings: list[tuple[float, float]] = field(default_factory=list)  # (true, measured) Shore 00, targets found
 
     @property
     def ol_sr(self) -> float:
@@ -151,6 +153,8 @@ def grade(case: ScenarioCase, answer: AnalysisAnswer | None, error: str | None =
             continue
         used.add(best)
         matched[obj.name] = best
+        if report.shore00 is not None:
+            result.readings.append((obj.shore00, report.shore00))
         if report.shore00 is None or abs(report.shore00 - obj.shore00) > hardness_tolerance:
             result.failures.append(f"{obj.name}: measured {report.shore00} vs true {obj.shore00:.1f} Shore 00"
                                    + (f" ({report.error})" if report.error else ""))
@@ -164,6 +168,19 @@ def grade(case: ScenarioCase, answer: AnalysisAnswer | None, error: str | None =
         if not result.extreme_right:
             result.failures.append("the answer does not single out the right one")
     return result
+
+
+def reading_errors(grades: list[Grade], bands: tuple[tuple[float, float], ...] = SHORE_BANDS) -> list[dict]:
+    """Measured minus true Shore 00 of every target found where it is, per band of true Shore 00 (the last band
+    holds its top): readings, mean error (a model that reads towards the middle shows here) and RMSE."""
+    out = []
+    for i, (lo, hi) in enumerate(bands):
+        top = i == len(bands) - 1
+        errors = [m - t for g in grades for t, m in g.readings if lo <= t < hi or (top and t == hi)]
+        if errors:
+            out.append({"band": f"{lo:g}-{hi:g}", "n": len(errors), "mean_error": round(float(np.mean(errors)), 2),
+                        "rmse": round(float(np.sqrt(np.mean(np.square(errors)))), 2)})
+    return out
 
 
 def _extreme_named(case: ScenarioCase, answer: AnalysisAnswer, targets: list[SceneObject],

@@ -11,7 +11,7 @@ from schemas.base import Vector3
 from services.llm.answerer import Answerer
 from services.llm.parser import Parser
 from services.llm.settings import LlmSettings
-from services.orchestrator.scenarios import SCENARIOS, ScenarioCase, build, grade
+from services.orchestrator.scenarios import SCENARIOS, Grade, ScenarioCase, build, grade, reading_errors
 
 
 def perfect_answer(case: ScenarioCase, shift_m: float = 0.0, offset: float = 0.0) -> AnalysisAnswer:
@@ -53,3 +53,18 @@ def test_sc2_needs_the_right_one_singled_out() -> None:
     again = asyncio.run(Answerer(LlmSettings(backend="rules")).answer(
         AnswerRequest(question=case.question, plan=answer.plan, objects=swapped)))
     assert grade(case, again).extreme_right is False
+
+
+def test_reading_errors_pool_the_found_targets_per_band_of_true_hardness() -> None:
+    cases = [build(scenario, seed) for scenario in SCENARIOS for seed in range(2)]
+    high = [grade(case, perfect_answer(case, offset=3.0)) for case in cases]
+    assert all(len(g.readings) == g.objects for g in high)
+    bands = reading_errors(high)
+    assert sum(b["n"] for b in bands) == sum(g.objects for g in high)
+    assert all(b["mean_error"] == 3.0 and b["rmse"] == 3.0 for b in bands)
+    lost = grade(cases[0], perfect_answer(cases[0], shift_m=0.05))  # found nowhere near: no reading
+    assert lost.readings == [] and reading_errors([lost]) == []
+    edges = Grade("Sc1", 0, 3, 0, None, readings=[(100.0, 90.0), (85.0, 87.0), (84.9, 84.9)])
+    assert reading_errors([edges]) == [
+        {"band": "75-85", "n": 1, "mean_error": 0.0, "rmse": 0.0},
+        {"band": "85-100", "n": 2, "mean_error": -4.0, "rmse": 7.21}]
