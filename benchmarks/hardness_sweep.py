@@ -3,10 +3,10 @@
     python -m benchmarks.hardness_sweep [--model DIR] [--shore 20 35 50 65 80 85 90 95] [--presses 2]
     # writes docs/results/hardness_sweep.md and .json
 
-The arm fine-tuning set (hardness-arm) holds cubes, spheres and cylinders at Shore 00 20–80 only, while
-produce in the scenarios reaches 95. Each press here is one of hardness-arm's own (placed anywhere in the
-workspace, random yaw, aimed at the highest band off by N(0, 2 mm)), planned from a dataset seed no
-training set used, with its Shore 00 set to the sweep's value; read as the tactile service reads it.
+The arm fine-tuning set (hardness-arm) holds cubes, spheres and cylinders at Shore 00 20–95 since generator
+1.7.0 (20–80 before), as produce in the scenarios reaches 95. Each press here is one of hardness-arm's own
+(placed anywhere in the workspace, random yaw, aimed at the highest band off by N(0, 2 mm)), planned from a
+dataset seed no training set used, with its Shore 00 set to the sweep's value; read as the tactile service reads it.
 """
 
 from __future__ import annotations
@@ -81,8 +81,8 @@ def main() -> None:
     print(reports.format_table(rows))
     notes = (f"Model `{model.model_id}`; {args.presses} presses per shape and Shore 00, each one of {GENERATOR}'s "
              f"reference-shape presses (seed {SWEEP_SEED}) with its Shore 00 set to the row's; readings with dropout "
-             "off and the model's mirror rule, as the tactile service gives them. hardness-arm trains on these "
-             "shapes at Shore 00 20–80 only.")
+             "off and the model's mirror rule, as the tactile service gives them. hardness-arm holds these shapes at "
+             "Shore 00 20–95 from generator 1.7.0 on (20–80 before).")
     reports.save("hardness_sweep", rows, figures, notes)
     print(json.dumps(figures))
 

@@ -23,7 +23,7 @@ from sim_rig.tactile.shapes import Box, Cylinder, Ellipsoid, Shape, Sphere
 if TYPE_CHECKING:
     from sim_rig.scene import SceneObject
 
-GENERATOR_VERSION = "1.6.0"  # 1.1: arm presses aim above the centre of mass (sim_rig.press.top_of);
+GENERATOR_VERSION = "1.7.0"  # 1.1: arm presses aim above the centre of mass (sim_rig.press.top_of);
 # 1.2: the gel pad contact yields (~1 N/mm pairs, sim_rig.world.pad_timeconst), so arm presses deepen as commanded;
 # 1.3: hardness-arm; top_of casts five rays (one through a revolved mesh's pole vertex could miss it);
 # 1.4: pears stand on a flattened base and strawberries lie on their side (both tipped over under a press)
@@ -33,6 +33,8 @@ GENERATOR_VERSION = "1.6.0"  # 1.1: arm presses aim above the centre of mass (si
 #      (sim_rig.objects.catalogue.STANDING_BASE), not on their pole vertex
 # 1.6: hardness-arm(-fruit) presses aim where the product does, at the highest band (sim_rig.press.highest_band_of;
 #      4-28 mm off top_of on banana, avocado, mango, carrot), off it by the camera's error (ARM_AIM_SD_MM per axis)
+# 1.7: hardness-arm's reference shapes span Shore 00 20-95, not 20-80 (produce reaches 95; the model fine-tuned
+#      on 1.6.0 read cubes and cylinders at 95 as 73-77, benchmarks.hardness_sweep); every other field is 1.6.0's
 Split = Literal["train", "val", "test"]
 
 
@@ -243,12 +245,13 @@ def _fruit_plan(index: int, rng: np.random.Generator) -> dict[str, Any]:
 # -- rig objects anywhere in the workspace through the arm: fine-tuning for the rig's own presses ------
 # hardness-arm: every kind the rig places except fruit-ripeness's five, so a model fine-tuned on it alone
 # meets those kinds first in fruit-ripeness; hardness-arm-fruit: those five, at new places and seeds.
-# Produce draws a stage, then a Shore 00 in it; most stages lie above 60, so the reference shapes
-# (any Shore 00) are drawn from 20–80 to even out the soft end.
+# Produce draws a stage, then a Shore 00 in it; the reference shapes span the whole scale the product reads,
+# Shore 00 20–95 (produce reaches 95).
 ARM_KINDS: tuple[str, ...] = ("cube", "sphere", "cylinder", "apple", "pear", "peach", "lemon", "orange", "potato",
                               "pepper", "carrot", "corn", "zucchini", "kiwi", "strawberry", "garlic")
 ARM_FRUIT_KINDS: tuple[str, ...] = tuple(dict.fromkeys(kind for kind, _ in FRUIT_GROUPS))
 ARM_PRESSES = 25
+ARM_SHAPE_SHORE00 = (20.0, 95.0)  # 1.6.0 drew 20–80 and left the stiff end to produce alone
 # The product presses at segmentation.centroid.top, 2.4 mm from the noise-free highest band on average (bias
 # (0.8, 2.1) mm, sd 1.1 / 0.9 per base axis; python -m benchmarks.press_aim): an isotropic 2 mm covers it and
 # a lab's other camera.
@@ -263,7 +266,7 @@ def _arm_objects(kinds: tuple[str, ...]) -> Callable[[int, np.random.Generator],
 
         name = kinds[index % len(kinds)]
         if name in REFERENCE_SHAPES:
-            obj = SceneObject(kind=name, shore00=_r(rng.uniform(20.0, 80.0), 1), x=0, y=0)
+            obj = SceneObject(kind=name, shore00=_r(rng.uniform(*ARM_SHAPE_SHORE00), 1), x=0, y=0)
         else:
             obj = SceneObject(kind=name, ripeness=str(rng.choice([s.name for s in kind(name).stages])), x=0, y=0)
         workspace = Workspace()
@@ -315,7 +318,7 @@ GENERATORS: dict[str, Generator] = {g.name: g for g in (
     Generator("fruit-ripeness", "mango, lime, tomato at two stages, banana and avocado at three, 20 presses"
               " each, through the arm in a MuJoCo world (sim_rig.press.press), setup B",
               len(FRUIT_GROUPS) * FRUIT_PRESSES, "B", "arm", _fruit_plan, _arm_render),
-    Generator("hardness-arm", "the rig's other kinds (cube, sphere and cylinder at Shore 00 20–80, 13 produce kinds"
+    Generator("hardness-arm", "the rig's other kinds (cube, sphere and cylinder at Shore 00 20–95, 13 produce kinds"
               " at their stages; none of fruit-ripeness's five) anywhere in the workspace, random yaw, 25 presses"
               " each, through the arm (sim_rig.press.press), setup B", len(ARM_KINDS) * ARM_PRESSES, "B", "arm",
               _arm_objects(ARM_KINDS), _arm_render),

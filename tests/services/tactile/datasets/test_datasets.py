@@ -110,7 +110,7 @@ def test_arm_presses_keep_the_fruit_kinds_out_and_spread_over_the_workspace() ->
     assert all(Workspace().contains(p.params["table_x_m"], p.params["table_y_m"]) for p in plans)
     for p in plans:
         if p.kind in REFERENCE_SHAPES:
-            assert p.ripeness is None and 20 <= p.shore00 <= 80
+            assert p.ripeness is None and 20 <= p.shore00 <= 95
         else:
             low, high = kind(p.kind).stage(p.ripeness).shore00
             assert low <= p.shore00 <= high
@@ -118,6 +118,10 @@ def test_arm_presses_keep_the_fruit_kinds_out_and_spread_over_the_workspace() ->
     aims = np.array([(p.x_mm, p.y_mm) for p in plans])  # off the top by a centroid's error (generator 1.6)
     assert np.abs(aims).max() <= ARM_AIM_MAX_MM and 0.7 * ARM_AIM_SD_MM < aims.std() < 1.3 * ARM_AIM_SD_MM
     assert all(get("fruit-ripeness").plan(i, 0).x_mm == 0.0 for i in range(4))  # the test set aims at the top
+    # the reference shapes span the scale the product reads (1.7.0; 1.6.0 stopped at 80 while produce reaches 95)
+    plans = [get("hardness-arm").plan(i, 0) for i in range(20 * len(ARM_KINDS))]
+    shapes = [p.shore00 for p in plans if p.kind in REFERENCE_SHAPES]
+    assert min(shapes) < 30 and max(shapes) > 88
 
 
 def test_an_arm_press_on_a_reference_cube(tmp_path: Path) -> None:
