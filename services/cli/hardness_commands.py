@@ -47,6 +47,8 @@ def train_hardness(
     lr_head: Annotated[float | None, typer.Option("--lr-head", help="regression head lr")] = None,
     bf16: Annotated[bool, typer.Option("--bf16/--no-bf16", help="bf16 autocast (faster ResNets on AMX CPUs)")] = False,
     vflip: Annotated[bool, typer.Option("--vflip/--no-vflip", help="also flip vertically")] = False,
+    jitter: Annotated[float, typer.Option("--jitter", min=0.0, help="colour jitter: brightness, contrast and saturation"
+                                          " factor (hue a tenth of it); TactEx 0.1")] = 0.1,
     limit: Annotated[int | None, typer.Option("--limit", min=2, help="use only the first N training presses")] = None,
     backbone_weights: Annotated[Path | None, typer.Option("--backbone-weights", help="local torchvision state_dict")]
     = None,
@@ -75,7 +77,8 @@ def train_hardness(
     arch = arch or CPU_DEFAULT
     config = default_config(arch, stage, epochs=epochs, input_size=input_size, frames=frames or 2, seed=seed,
                             batch_size=batch_size, lr_body=lr_body, lr_head=lr_head, bf16=bf16, threads=threads,
-                            augmentation=Augmentation(vflip=vflip),
+                            augmentation=Augmentation(brightness=jitter, contrast=jitter, saturation=jitter,
+                                                       hue=jitter / 10, vflip=vflip),
                             rehearsal=rehearsal if stage == "finetune" else None)
     data = data or [DATASETS / STAGE_DATA[stage]]
     out = out or MODELS / f"{model_id(config)}-{stage}"

@@ -77,9 +77,13 @@ def test_fine_tune_again_on_the_rigs_arm_presses(tiny_datasets: dict[str, Path],
     _run(["train", "hardness", "--stage", "pretrain", "--data", str(pre), "--out", "pre", *common])
     _run(["train", "hardness", "--stage", "finetune", "--data", str(fine), "--init", "pre", "--out", "fine", *common])
     _run(["train", "hardness", "--stage", "finetune", "--data", str(arm), "--init", "fine", "--out", "rig", *common,
-          "--rehearsal", "1"])
+          "--rehearsal", "1", "--jitter", "0"])
     card = read_card("rig")
     assert card["data"]["name"] == "hardness-arm" and card["rehearsal"]["name"] == "hardness-finetune"
+    # the rig stage reads the sensor it trains on: no colour jitter, flips kept (the card, and loo_arm, say so)
+    assert card["config"]["augmentation"] == {"brightness": 0.0, "contrast": 0.0, "saturation": 0.0, "hue": 0.0,
+                                              "hflip": True, "vflip": False}
+    assert read_card("fine")["config"]["augmentation"]["contrast"] == 0.1  # TactEx's jitter by default
     # two datasets at once: both sets' fired train-split presses
     _run(["train", "hardness", "--stage", "finetune", "--data", str(arm), "--data", str(fine), "--init", "fine",
           "--out", "both", *common, "--rehearsal", "0"])
