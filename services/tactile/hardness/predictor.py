@@ -23,7 +23,7 @@ from services.tactile.hardness.sequences import (
 from services.tactile.hardness.training import TrainConfig
 
 MODELS_DIR = Path(__file__).resolve().parents[1] / "models"
-DEFAULT_MODEL = "mobilenetv3s_lstm3-64-f2"  # the shipped CPU default (services/tactile/models/<id>/)
+DEFAULT_MODEL = "mobilenetv3s_lstm3-64-f4"  # the shipped CPU default (services/tactile/models/<id>/)
 MC_SEED = 0  # MC-dropout draws are seeded: the same press gives the same uncertainty
 
 
