@@ -91,6 +91,7 @@ def generate(name: str, out: Path | str, episodes: int | None = None, workers: i
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     remove_partial(out)  # what an interrupted run left half-written
+    _check_expert_version(out, task.expert.VERSION)
     count = spec.default_episodes if episodes is None else episodes
     if count < 1:
         raise ValueError("episodes must be at least 1")
@@ -116,7 +117,7 @@ def generate(name: str, out: Path | str, episodes: int | None = None, workers: i
     info = dataset_info(out, metas, spec.task, sensors, task.num_actions)
     write_atomic(out / INFO_PATH, json.dumps(info, indent=1) + "\n")
     mean_s = sum(durations) / len(durations) if durations else 0.0
-    card = _card(spec, metas, seed, count, command, workers, mean_s, info, len(durations))
+    card = _card(spec, metas, seed, count, command, workers, mean_s, info, len(durations), task.expert.VERSION)
     previous = out / "card.json"
     if not durations and previous.is_file():  # nothing recorded now: keep the timing of the run that did
         card["timing"] = json.loads(previous.read_text()).get("timing", card["timing"])
@@ -125,8 +126,18 @@ def generate(name: str, out: Path | str, episodes: int | None = None, workers: i
     return GenerateResult(out, count, len(durations), count - len(durations), time.perf_counter() - t0, mean_s)
 
 
+def _check_expert_version(out: Path, version: int) -> None:
+    """A resumed run must label with the expert that labelled the episodes already on disk."""
+    card = out / "card.json"
+    if card.is_file():
+        recorded = json.loads(card.read_text()).get("expert_version", 1)  # cards before versions: 1
+        if recorded != version:
+            raise ValueError(f"{out} was recorded by expert version {recorded}, this is version {version};"
+                             " generate into a new folder")
+
+
 def _card(spec: DatasetSpec, metas: list[dict], seed: int, count: int, command: str, workers: int,
-          mean_s: float, info: dict, timed: int) -> dict:
+          mean_s: float, info: dict, timed: int, expert_version: int) -> dict:
     import cv2
     import mujoco
     import numpy as np
@@ -143,6 +154,7 @@ def _card(spec: DatasetSpec, metas: list[dict], seed: int, count: int, command: 
         "description": spec.description,
         "simulation_notes": spec.notes,
         "rig": {"arm_stiffness": spec.arm_stiffness},
+        "expert_version": expert_version,
         "created_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
         "command": command,
         "versions": {"python": platform.python_version(), "numpy": np.__version__, "mujoco": mujoco.__version__,
@@ -179,7 +191,7 @@ def _drivers(metas: list[dict]) -> dict:
 
 def _card_markdown(card: dict) -> str:
     lines = [f"# {card['name']}", "", card["description"], "", f"Simulation: {card['simulation_notes']}", "",
-             f"Command: `{card['command']}`", "",
+             f"Command: `{card['command']}`", "", f"Expert version: {card['expert_version']}", "",
              "| variant | episodes | expert success | mean length |", "| --- | --- | --- | --- |"]
     for variant, stats in card["expert"].items():
         lines.append(f"| {variant} | {card['counts']['by_variant'][variant]} | {stats['success_rate']} |"

@@ -18,6 +18,8 @@ MIN_FLOW_G_PER_S = 2.5  # below this (expected), tip further
 
 
 class PouringExpert:
+    VERSION = 1  # recorded in dataset cards
+
     def __init__(self, task: PouringTask) -> None:
         self.task = task
         self.retract = False
