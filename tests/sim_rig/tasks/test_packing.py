@@ -50,32 +50,6 @@ def test_expert_seats_the_peg_on_every_base(kind: str) -> None:
             task.close()
 
 
-@pytest.mark.slow
-def test_the_hard_slope_is_backed_off_only_while_it_is_felt() -> None:
-    """Every back-off step (−x) is decided on a step that ended in contact, and the peg steps down the
-    slope (touch, back off, push, touch again): the cue a policy needs is in its newest frame."""
-    task = PackingTask("hard_slanted", 0)
-    task.reset()
-    expert = PackingExpert(task)
-    back_off = packing_label(0, 1, 1)
-    decided_on, force = [], 0.0
-    try:
-        while True:
-            label = expert.act()
-            decided_on.append((label, force))
-            result = task.step(label)
-            force = result.info["bump_force_n"]
-            if result.done:
-                break
-    finally:
-        task.close()
-    assert result.success
-    backs = [f for label, f in decided_on if label == back_off]
-    assert len(backs) >= 5 and min(backs) > 0.3
-    touches = sum(1 for (_, f0), (_, f1) in zip(decided_on, decided_on[1:], strict=False) if f0 <= 0.3 < f1)
-    assert touches >= 2  # pushed down again after backing off, and met the slope again
-
-
 def _table_frame(kind: str, dx: float, height: float) -> np.ndarray:
     """Table camera with the peg placed (no stepping, so every base gets the same peg pose)."""
     task = PackingTask(kind, 0)

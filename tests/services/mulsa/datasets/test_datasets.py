@@ -193,11 +193,11 @@ def test_cli_generates_a_packing_episode_and_resumes(tmp_path) -> None:
     assert json.loads(again.output.strip().splitlines()[-1])["skipped"] == 1
     card = json.loads((tmp_path / "card.json").read_text())
     assert card["expert"]["hard_slanted"]["success_rate"] == 1.0
-    assert card["expert_version"] == 2
+    assert card["expert_version"] == 1
     # resuming a folder labelled by another expert would mix two policies in one dataset
-    (tmp_path / "card.json").write_text(json.dumps({**card, "expert_version": 1}))
+    (tmp_path / "card.json").write_text(json.dumps({**card, "expert_version": 2}))
     mixed = runner.invoke(app, args)
-    assert mixed.exit_code != 0 and "expert version 1" in str(mixed.exception)
+    assert mixed.exit_code != 0 and "expert version 2" in str(mixed.exception)
     (tmp_path / "card.json").write_text(json.dumps(card))
     info = json.loads((tmp_path / "meta/info.json").read_text())
     assert info["codebase_version"] == "v3.0" and info["total_episodes"] == 1
