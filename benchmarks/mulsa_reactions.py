@@ -1,4 +1,4 @@
-"""What a packing policy does when the peg first meets the bump, beside the expert that labelled the data.
+"""What a packing policy does when the peg first meets the bump, against the move the expert makes there.
 
     python -m benchmarks.mulsa_reactions --model-dir var/models/mulsa-packing-mulsa [--episodes 5] [--name N]
                                                                       # docs/results/mulsa_reactions[_N].md + .json
@@ -36,6 +36,7 @@ from sim_rig.tasks.packing.expert import CONTACT_N
 
 # the packing label's lateral indices (9·ix + 3·iy + iz; 1 is "stay") → the reaction it is
 REACTIONS = {(0, 1): "-x", (2, 1): "+x", (1, 0): "-y", (1, 2): "+y"}
+NEAR_CENTRE_MM = 1.0  # the success column splits episodes by the peg's x off centre at the touch
 EXPECTED = {"hard_slanted": "-x", "soft_slanted": "push", "back_flat": "+x", "left_flat": "-y"}
 
 
@@ -99,8 +100,8 @@ def main() -> int:
         touched = [e for e in eps if e["touched_at"] is not None]
         right = sum(e["policy"] == EXPECTED[kind] for e in touched) / max(len(touched), 1)
         off = np.abs([e["touch_xy_mm"] for e in touched]).mean(axis=0) if touched else np.full(2, np.nan)
-        near = [e for e in touched if abs(e["touch_xy_mm"][0]) <= 1.0]
-        far = [e for e in touched if abs(e["touch_xy_mm"][0]) > 1.0]
+        near = [e for e in touched if abs(e["touch_xy_mm"][0]) <= NEAR_CENTRE_MM]
+        far = [e for e in touched if abs(e["touch_xy_mm"][0]) > NEAR_CENTRE_MM]
         by_offset = f"{sum(e['success'] for e in near)}/{len(near)}, {sum(e['success'] for e in far)}/{len(far)}"
         figures["per_base"][kind] = {"policy_moves": dict(moves), "right_move": round(right, 3),
                                      "touch_offset_mm": [round(float(v), 2) for v in off],
