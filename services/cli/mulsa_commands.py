@@ -22,8 +22,8 @@ def train(
     epochs: Annotated[int, typer.Option("--epochs", min=1)] = 20,
     out: Annotated[Path | None, typer.Option("--out", help="model folder (default var/models/mulsa-<task>-<model>)")]
     = None,
-    profile: Annotated[str, typer.Option("--profile", help="cpu (shipped default) or paper (ResNet-18, GPU)")]
-    = "cpu",
+    profile: Annotated[str, typer.Option("--profile", help="cpu (shipped default), cpu_keypoints (cpu with a "
+                                         "keypoint head) or paper (ResNet-18, GPU)")] = "cpu",
     seed: Annotated[int, typer.Option("--seed")] = 0,
     batch_size: Annotated[int, typer.Option("--batch-size", min=2)] = 32,
     lr: Annotated[float, typer.Option("--lr")] = 1e-4,

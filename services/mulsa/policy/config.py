@@ -15,7 +15,7 @@ class PolicyConfig:
     model: str                      # registry name, e.g. "mulsa", "concat", "v_ft"
     task: str                       # "packing" | "pouring"
     num_actions: int
-    profile: str                    # "paper" | "cpu"
+    profile: str                    # "paper" | "cpu" | "cpu_keypoints" (registry.PROFILES)
     modalities: tuple[str, ...]     # subset of MODALITIES, in layout order
     fusion: str = "attention"       # one of FUSIONS
     audio_mode: str = "full"        # "full" | "magnitude" | "frequency" (seed §8)

@@ -60,6 +60,42 @@ class SmallCnnEncoder(nn.Module):
         return self.project(self.trunk(x))
 
 
+class SpatialSoftmax(nn.Module):
+    """Per channel, the expected (x, y) of its softmax over the feature map in [-1, 1] (Levine et al. 2016):
+    where a feature is, to a fraction of a cell, which global average pooling throws away."""
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        b, c, h, w = x.shape
+        weights = torch.softmax(x.flatten(2), dim=-1).view(b, c, h, w)
+        ys = torch.linspace(-1, 1, h, device=x.device, dtype=x.dtype)
+        xs = torch.linspace(-1, 1, w, device=x.device, dtype=x.dtype)
+        return torch.cat([(weights.sum(2) * xs).sum(-1), (weights.sum(3) * ys).sum(-1)], dim=1)  # (B, 2C)
+
+
+class SmallCnnKeypointEncoder(nn.Module):
+    """The CPU encoder with a keypoint head: the first three `SmallCnnEncoder` blocks (1/8 resolution), a
+    stride-1 block, then the average-pooled features (appearance) beside a spatial softmax over `keypoints`
+    maps (positions) → D. For aligning a peg to a fraction of a pixel, which the pooled 32 features of
+    `cnn4` do not resolve (services/mulsa/README.md, "The peg's alignment")."""
+
+    def __init__(self, in_channels: int, embed_dim: int, width: int = 32, keypoints: int = 32) -> None:
+        super().__init__()
+        blocks: list[nn.Module] = []
+        for i in range(4):
+            conv = (CoordConv2d(in_channels, width, 3, stride=2, padding=1, bias=False) if i == 0
+                    else nn.Conv2d(width, width, 3, stride=2 if i < 3 else 1, padding=1, bias=False))
+            blocks += [conv, nn.BatchNorm2d(width), nn.ReLU(inplace=True)]
+        self.trunk = nn.Sequential(*blocks)
+        self.pool = nn.Sequential(nn.AdaptiveAvgPool2d(1), nn.Flatten())
+        self.keypoint_maps = nn.Conv2d(width, keypoints, 1)
+        self.keypoints = SpatialSoftmax()
+        self.project = nn.Linear(width + 2 * keypoints, embed_dim)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        features = self.trunk(x)
+        return self.project(torch.cat([self.pool(features), self.keypoints(self.keypoint_maps(features))], dim=1))
+
+
 class ForceTorqueEncoder(nn.Module):
     """6×7 joint torques (time × joint) → four 1-D convs over time (16, 32, 64, 64) → one D embedding."""
 
@@ -81,6 +117,7 @@ ImageEncoderFactory = Callable[[int, int, int], nn.Module]  # (in_channels, embe
 ENCODERS: dict[str, ImageEncoderFactory] = {
     "resnet18": lambda in_channels, embed_dim, _width: ResNet18Encoder(in_channels, embed_dim),
     "cnn4": lambda in_channels, embed_dim, width: SmallCnnEncoder(in_channels, embed_dim, width),
+    "cnn4_keypoints": lambda in_channels, embed_dim, width: SmallCnnKeypointEncoder(in_channels, embed_dim, width),
 }
 
 

@@ -3,7 +3,8 @@
 A model name fixes what the policy sees and how it fuses it; a profile fixes encoder and input size.
 `paper` is the published configuration (ResNet-18 encoders, 7×7 stride-1 CoordConv stem, frames
 resized to 105×140 and cropped to 96×128: a GPU model, ~240 ms per step on 2 CPU cores); `cpu` is the
-shipped default (4-layer width-32 CNN encoders at 70×88 → 64×80, see reference/cpu_costs.md).
+shipped default (4-layer width-32 CNN encoders at 70×88 → 64×80, see reference/cpu_costs.md);
+`cpu_keypoints` is `cpu` with a spatial-softmax keypoint head on its encoders, for precise alignment.
 """
 
 from __future__ import annotations
@@ -50,6 +51,8 @@ MODELS: dict[str, ModelSpec] = {
 PROFILES: dict[str, dict[str, Any]] = {
     "paper": {"encoder": "resnet18", "resize": (105, 140), "crop": (96, 128)},
     "cpu": {"encoder": "cnn4", "encoder_width": 32, "resize": (70, 88), "crop": (64, 80)},
+    # the CPU size with a keypoint head on its encoders (encoders.SmallCnnKeypointEncoder)
+    "cpu_keypoints": {"encoder": "cnn4_keypoints", "encoder_width": 32, "resize": (70, 88), "crop": (64, 80)},
 }
 
 

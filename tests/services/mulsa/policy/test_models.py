@@ -1,4 +1,4 @@
-"""Token layout and output shapes of every registered model, in both profiles (small inputs)."""
+"""Token layout and output shapes of every registered model, in every profile (small inputs)."""
 
 import pytest
 import torch
@@ -44,6 +44,11 @@ def test_every_model_gives_tokens_logits_and_attention(model: str) -> None:
 @pytest.mark.parametrize("model", ["mulsa", "lstm", "v_ft"])
 def test_pouring_heads_have_nine_actions(model: str) -> None:
     _check_outputs(model, "pouring", "cpu")
+
+
+@pytest.mark.parametrize("model", ["mulsa_wrist", "v_ft"])
+def test_the_keypoint_profile_runs(model: str) -> None:
+    _check_outputs(model, "packing", "cpu_keypoints")
 
 
 @pytest.mark.slow
