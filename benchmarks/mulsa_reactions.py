@@ -8,10 +8,11 @@ service feeds it), per base: the policy's most frequent lateral move over the 15
 touch (peg–bump force over the expert's 0.3 N cue; −x: back off the hard slope, +x: away from the back
 bump, −y: away from the left bump; "push" if it only pushes on, "no touch" if the peg never met the
 bump), where the peg met the bump (its x, y off the pocket centre: the expert aligns to 0.16 mm before it
-descends), the peak wrist force (the arm service aborts over its limit) and success. It tells a policy
-that reacts the wrong way from one that reacts late (`benchmarks.mulsa_tasks` has the expert's force one
-step late). Evaluation seeds as `tactex eval mulsa` (100000 + i), on the arm the policy's dataset card
-names.
+descends), the peak wrist force (the arm service aborts over its limit) and success, split by whether the
+peg met the bump within 1 mm of centre along the axis it must clear the bump on (x; y for the left bump).
+It tells a policy that reacts the wrong way from one that reacts late (`benchmarks.mulsa_tasks` has the
+expert's force one step late). Evaluation seeds as `tactex eval mulsa` (100000 + i), on the arm the
+policy's dataset card names.
 """
 
 from __future__ import annotations
@@ -33,16 +34,22 @@ from services.mulsa.policy.predict import decide
 from sim_rig.tasks import task_config
 from sim_rig.tasks.packing import BASE_KINDS, PackingTask
 from sim_rig.tasks.packing.expert import CONTACT_N
+from sim_rig.tasks.packing.task import PEG_RADIUS_M
 
 # the packing label's lateral indices (9·ix + 3·iy + iz; 1 is "stay") → the reaction it is
 REACTIONS = {(0, 1): "-x", (2, 1): "+x", (1, 0): "-y", (1, 2): "+y"}
-NEAR_CENTRE_MM = 1.0  # the success column splits episodes by the peg's x off centre at the touch
+NEAR_CENTRE_MM = 1.0  # the success column splits episodes by the peg's offset along the bump's axis at the touch
 EXPECTED = {"hard_slanted": "-x", "soft_slanted": "push", "back_flat": "+x", "left_flat": "-y"}
 
 
 def reaction(label: int) -> str:
     ix, iy = label // 9, (label // 3) % 3
     return REACTIONS.get((ix, iy), "push" if (ix, iy) == (1, 1) else "diagonal")
+
+
+def along_bump_axis(record: dict) -> float:
+    """The peg's |offset| from the pocket centre at the touch (mm), along the axis it must clear the bump on."""
+    return abs(record["touch_xy_mm"]["xy".index(record["bump_axis"])])
 
 
 def episode(model: torch.nn.Module, kind: str, seed: int, limit_n: float, window: int = 15,
@@ -69,7 +76,10 @@ def episode(model: torch.nn.Module, kind: str, seed: int, limit_n: float, window
     task.close()
     lateral = Counter(m for m in after_touch if m != "push")
     move = lateral.most_common(1)[0][0] if lateral else ("push" if after_touch else "no touch")
-    return {"base": kind, "seed": seed, "touched_at": touched_at, "touch_xy_mm": touch_xy, "policy": move,
+    axis = task.geometry.clear_centre(PEG_RADIUS_M)[0]  # x for the slopes and the back bump, y for the left
+    return {"base": kind, "seed": seed, "start_xy_mm": [round(v * 1e3, 2) for v in task.start_offset_m],
+            "touched_at": touched_at, "touch_xy_mm": touch_xy, "bump_axis": axis,
+            "policy": move,
             "moves_after_touch": after_touch, "peak_force_n": round(peak, 1), "aborted": peak > limit_n,
             "success": bool(result and result.success and peak <= limit_n)}
 
@@ -90,7 +100,8 @@ def main() -> int:
     episodes = [episode(model, kind, SEED_BASE + i, limit, stiffness=stiffness)
                 for kind in BASE_KINDS for i in range(args.episodes)]
     rows = [("base", "expert's move", "policy's move after the touch (episodes)", "right (of touched)",
-             "peg off centre at the touch: mean abs x, y (mm)", "success: touched within 1 mm of centre in x / beyond",
+             "peg off centre at the touch: mean abs x, y (mm)",
+             "success: touched within 1 mm of centre along the bump's axis (x; y on left_flat) / beyond",
              "aborted over force limit", "success")]
     figures: dict = {"model": card["model"], "model_dir": str(args.model_dir), "arm_stiffness": stiffness,
                      "episodes": episodes, "per_base": {}}
@@ -100,12 +111,12 @@ def main() -> int:
         touched = [e for e in eps if e["touched_at"] is not None]
         right = sum(e["policy"] == EXPECTED[kind] for e in touched) / max(len(touched), 1)
         off = np.abs([e["touch_xy_mm"] for e in touched]).mean(axis=0) if touched else np.full(2, np.nan)
-        near = [e for e in touched if abs(e["touch_xy_mm"][0]) <= NEAR_CENTRE_MM]
-        far = [e for e in touched if abs(e["touch_xy_mm"][0]) > NEAR_CENTRE_MM]
+        near = [e for e in touched if along_bump_axis(e) <= NEAR_CENTRE_MM]
+        far = [e for e in touched if along_bump_axis(e) > NEAR_CENTRE_MM]
         by_offset = f"{sum(e['success'] for e in near)}/{len(near)}, {sum(e['success'] for e in far)}/{len(far)}"
         figures["per_base"][kind] = {"policy_moves": dict(moves), "right_move": round(right, 3),
                                      "touch_offset_mm": [round(float(v), 2) for v in off],
-                                     "success_touched_within_1mm_x": by_offset,
+                                     "success_touched_within_1mm_along_bump_axis": by_offset,
                                      "aborted": sum(e["aborted"] for e in eps),
                                      "success": sum(e["success"] for e in eps), "episodes": len(eps)}
         rows.append((kind, EXPECTED[kind], ", ".join(f"{m} {n}" for m, n in moves.most_common()),
