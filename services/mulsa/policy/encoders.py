@@ -43,17 +43,23 @@ class ResNet18Encoder(nn.Module):
         return self.project(self.trunk(x))
 
 
+def _conv_blocks(in_channels: int, width: int, strides: tuple[int, ...]) -> list[nn.Module]:
+    """3×3 conv/BN/ReLU blocks of `width` channels, one per stride; the first conv is a CoordConv."""
+    blocks: list[nn.Module] = []
+    for i, stride in enumerate(strides):
+        conv = (CoordConv2d(in_channels, width, 3, stride=stride, padding=1, bias=False) if i == 0
+                else nn.Conv2d(width, width, 3, stride=stride, padding=1, bias=False))
+        blocks += [conv, nn.BatchNorm2d(width), nn.ReLU(inplace=True)]
+    return blocks
+
+
 class SmallCnnEncoder(nn.Module):
     """The CPU default: four 3×3 stride-2 conv/BN/ReLU blocks (CoordConv first) → average pool → D."""
 
     def __init__(self, in_channels: int, embed_dim: int, width: int = 32) -> None:
         super().__init__()
-        blocks: list[nn.Module] = []
-        for i in range(4):
-            conv = (CoordConv2d(in_channels, width, 3, stride=2, padding=1, bias=False) if i == 0
-                    else nn.Conv2d(width, width, 3, stride=2, padding=1, bias=False))
-            blocks += [conv, nn.BatchNorm2d(width), nn.ReLU(inplace=True)]
-        self.trunk = nn.Sequential(*blocks, nn.AdaptiveAvgPool2d(1), nn.Flatten())
+        self.trunk = nn.Sequential(*_conv_blocks(in_channels, width, (2, 2, 2, 2)), nn.AdaptiveAvgPool2d(1),
+                                   nn.Flatten())
         self.project = nn.Linear(width, embed_dim)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
@@ -80,12 +86,7 @@ class SmallCnnKeypointEncoder(nn.Module):
 
     def __init__(self, in_channels: int, embed_dim: int, width: int = 32, keypoints: int = 32) -> None:
         super().__init__()
-        blocks: list[nn.Module] = []
-        for i in range(4):
-            conv = (CoordConv2d(in_channels, width, 3, stride=2, padding=1, bias=False) if i == 0
-                    else nn.Conv2d(width, width, 3, stride=2 if i < 3 else 1, padding=1, bias=False))
-            blocks += [conv, nn.BatchNorm2d(width), nn.ReLU(inplace=True)]
-        self.trunk = nn.Sequential(*blocks)
+        self.trunk = nn.Sequential(*_conv_blocks(in_channels, width, (2, 2, 2, 1)))
         self.pool = nn.Sequential(nn.AdaptiveAvgPool2d(1), nn.Flatten())
         self.keypoint_maps = nn.Conv2d(width, keypoints, 1)
         self.keypoints = SpatialSoftmax()
