@@ -78,8 +78,7 @@ def episode(model: torch.nn.Module, kind: str, seed: int, limit_n: float, window
     move = lateral.most_common(1)[0][0] if lateral else ("push" if after_touch else "no touch")
     axis = task.geometry.clear_centre(PEG_RADIUS_M)[0]  # x for the slopes and the back bump, y for the left
     return {"base": kind, "seed": seed, "start_xy_mm": [round(v * 1e3, 2) for v in task.start_offset_m],
-            "touched_at": touched_at, "touch_xy_mm": touch_xy, "bump_axis": axis,
-            "policy": move,
+            "touched_at": touched_at, "touch_xy_mm": touch_xy, "bump_axis": axis, "policy": move,
             "moves_after_touch": after_touch, "peak_force_n": round(peak, 1), "aborted": peak > limit_n,
             "success": bool(result and result.success and peak <= limit_n)}
 
@@ -114,15 +113,14 @@ def main() -> int:
         near = [e for e in touched if along_bump_axis(e) <= NEAR_CENTRE_MM]
         far = [e for e in touched if along_bump_axis(e) > NEAR_CENTRE_MM]
         by_offset = f"{sum(e['success'] for e in near)}/{len(near)}, {sum(e['success'] for e in far)}/{len(far)}"
+        aborted, seated = sum(e["aborted"] for e in eps), sum(e["success"] for e in eps)
         figures["per_base"][kind] = {"policy_moves": dict(moves), "right_move": round(right, 3),
                                      "touch_offset_mm": [round(float(v), 2) for v in off],
                                      "success_touched_within_1mm_along_bump_axis": by_offset,
-                                     "aborted": sum(e["aborted"] for e in eps),
-                                     "success": sum(e["success"] for e in eps), "episodes": len(eps)}
+                                     "aborted": aborted, "success": seated, "episodes": len(eps)}
         rows.append((kind, EXPECTED[kind], ", ".join(f"{m} {n}" for m, n in moves.most_common()),
                      f"{right:.2f} ({len(touched)})", f"{off[0]:.2f}, {off[1]:.2f}", by_offset,
-                     f"{sum(e['aborted'] for e in eps)}/{len(eps)}",
-                     f"{sum(e['success'] for e in eps)}/{len(eps)}"))
+                     f"{aborted}/{len(eps)}", f"{seated}/{len(eps)}"))
     print(results.format_table(rows))
     results.save("mulsa_reactions" + (f"_{args.name}" if args.name else ""), rows, figures,
                  f"model {card['model']} ({args.model_dir}); in process, no services; arm servo stiffness × "
