@@ -29,6 +29,9 @@ def generate(
                                                 " episodes recorded now, the expert labels them (DAgger)")] = None,
     beta: Annotated[float, typer.Option("--beta", min=0.0, max=1.0, help="with --policy: share of steps the"
                                         " expert's action is executed instead")] = 0.0,
+    prior_correction: Annotated[float, typer.Option("--prior-correction", min=0.0, help="with --policy: the"
+                                                    " policy decides with this prior-correction weight, as"
+                                                    " `tactex eval mulsa --prior-correction`")] = 0.0,
 ) -> None:
     """Generate dataset NAME into --out; resumable: presses or episodes already on disk are skipped."""
     os.environ.setdefault("MUJOCO_GL", "egl")  # before anything imports mujoco (the MULSA tasks render)
@@ -39,7 +42,7 @@ def generate(
         f"tactex dataset generate {name} --out {out} --n {n} --episodes {episodes} --workers {workers} --seed {seed}"
     if policy is not None and runners[name] is not _mulsa:
         raise typer.BadParameter("--policy drives MULSA episodes; a hardness dataset has none")
-    extra = {} if policy is None else {"policy": policy, "beta": beta}
+    extra = {} if policy is None else {"policy": policy, "beta": beta, "prior_correction": prior_correction}
     print(json.dumps(runners[name](name, out, n if episodes is None else episodes, workers, seed, command, **extra)))
 
 
@@ -53,11 +56,11 @@ def _hardness(name: str, out: Path, n: int | None, workers: int, seed: int, comm
 
 
 def _mulsa(name: str, out: Path, episodes: int | None, workers: int, seed: int, command: str,
-           policy: Path | None = None, beta: float = 0.0) -> dict:
+           policy: Path | None = None, beta: float = 0.0, prior_correction: float = 0.0) -> dict:
     from services.mulsa.datasets import generate as run
     from services.mulsa.datasets.dagger import Rollout
 
-    rollout = None if policy is None else Rollout(policy, beta)
+    rollout = None if policy is None else Rollout(policy, beta, prior_correction)
     result = run(name, out, episodes=episodes, workers=workers, seed=seed, command=command, rollout=rollout)
     return {"out": str(result.out), "planned": result.planned, "written": result.written,
             "skipped": result.skipped, "seconds": round(result.seconds, 2),

@@ -5,6 +5,9 @@ that reaches the hard slope 3 mm off centre) meets a touch it never saw labelled
 such a touch for the left bump. Here the policy picks the executed action at every step, except with
 probability `beta` (seeded per episode), where the expert's is executed; the stored label is always the
 expert's. Training on expert and policy-driven episodes together is one DAgger iteration.
+
+`prior_correction` lets the policy drive as it is deployed with `--prior-correction W`
+(`services/mulsa/policy/prior.py`), so the states recorded are the ones that policy reaches.
 """
 
 from __future__ import annotations
@@ -17,17 +20,26 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Rollout:
-    """Who drives an episode: the policy in `policy_dir`, the expert with probability `beta`."""
+    """Who drives an episode: the policy in `policy_dir` (deciding with prior-correction weight
+    `prior_correction`), the expert with probability `beta`."""
 
     policy_dir: Path
     beta: float = 0.0
+    prior_correction: float = 0.0
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.beta <= 1.0:
             raise ValueError(f"beta must lie in [0, 1], got {self.beta}")
+        if self.prior_correction < 0:
+            raise ValueError(f"prior_correction must be >= 0, got {self.prior_correction}")
 
     def as_dict(self) -> dict:
-        return {"policy_dir": str(self.policy_dir), "beta": self.beta}
+        return {"policy_dir": str(self.policy_dir), "beta": self.beta, "prior_correction": self.prior_correction}
+
+    @classmethod
+    def from_dict(cls, values: dict) -> Rollout:
+        """Inverse of `as_dict` (what crosses to a worker process)."""
+        return cls(Path(values["policy_dir"]), values["beta"], values.get("prior_correction", 0.0))
 
 
 class PolicyDriver:
@@ -42,11 +54,14 @@ class PolicyDriver:
 
         from services.mulsa.history import EpisodeHistory  # here: history reads the dataset package
         from services.mulsa.policy.checkpoints import load_checkpoint
+        from services.mulsa.policy.prior import logit_bias
 
         torch.set_num_threads(1)  # one worker, one core: workers run side by side
         self.model, self.card = load_checkpoint(rollout.policy_dir)
         self.history = EpisodeHistory(task, mic=self.model.config.mic)
         self.beta = rollout.beta
+        self.prior_correction = rollout.prior_correction
+        self.logit_bias = logit_bias(self.card, rollout.prior_correction)
         self.rng = np.random.default_rng(seed)
         self.policy_steps = 0
 
@@ -64,4 +79,4 @@ class PolicyDriver:
             return expert_label
         self.policy_steps += 1
         with torch.no_grad():
-            return decide(self.model, self.history.sample()).label
+            return decide(self.model, self.history.sample(), self.logit_bias).label

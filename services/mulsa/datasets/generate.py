@@ -75,7 +75,7 @@ def _record_one(job: tuple[dict, str, float, dict | None]) -> float:
     plan_dict, out, arm_stiffness, rollout = job
     t0 = time.perf_counter()
     episode = EpisodePlan(**plan_dict)
-    driven = None if rollout is None else Rollout(Path(rollout["policy_dir"]), rollout["beta"])
+    driven = None if rollout is None else Rollout.from_dict(rollout)
     write_episode(Path(out), record_episode(episode, task_config(episode.task, arm_stiffness), driven))
     return time.perf_counter() - t0
 
@@ -175,11 +175,17 @@ def _card(spec: DatasetSpec, metas: list[dict], seed: int, count: int, command: 
     }
 
 
+def _driver_name(meta: dict) -> str:
+    """'policy NAME beta B', plus ' prior W' where the policy decided with a prior correction."""
+    prior = meta.get("prior_correction") or 0.0  # absent (None) in episodes recorded before it existed
+    return f"policy {meta['policy']} beta {meta['beta']:g}" + (f" prior {prior:g}" if prior else "")
+
+
 def _drivers(metas: list[dict]) -> dict:
     """Who drove the episodes: the expert, or a policy (DAgger, `dagger.py`) with its success and steps."""
     out: dict[str, dict] = {}
     for m in metas:
-        key = "expert" if m.get("driver", "expert") == "expert" else f"policy {m['policy']} beta {m['beta']:g}"
+        key = "expert" if m.get("driver", "expert") == "expert" else _driver_name(m)
         entry = out.setdefault(key, {"episodes": 0, "successes": 0})
         entry["episodes"] += 1
         entry["successes"] += bool(m["success"])

@@ -70,5 +70,6 @@ def record_episode(plan: EpisodePlan, config: object | None = None, rollout: Rol
             **summary, "driver": "expert" if driver is None else "policy"}
     if driver is not None:
         meta.update(policy=driver.card.get("model"), policy_sha256=driver.card.get("weights_sha256"),
-                    beta=driver.beta, policy_steps=driver.policy_steps)
+                    beta=driver.beta, prior_correction=driver.prior_correction,
+                    policy_steps=driver.policy_steps)
     return EpisodeRecord(plan, frames, table, audio, meta)

@@ -240,11 +240,15 @@ def test_dagger_episodes_are_driven_by_the_policy_and_labelled_by_the_expert(tmp
         result = runner.invoke(app, ["generate", "mulsa-packing", "--out", str(folder), "--episodes", count])
         assert result.exit_code == 0, result.output
     policy = tiny_policy(tmp_path / "policy")
+    card_path = policy / "card.json"  # a training prior, so the policy can drive as deployed with a correction
+    card = json.loads(card_path.read_text())
+    card_path.write_text(json.dumps({**card, "class_counts": [1] * 12 + [100] + [1] * 14}))
     driven = runner.invoke(app, ["generate", "mulsa-packing", "--out", str(mixed), "--episodes", "2",
-                                 "--policy", str(policy), "--beta", "0.25"])
+                                 "--policy", str(policy), "--beta", "0.25", "--prior-correction", "1"])
     assert driven.exit_code == 0, driven.output
     episodes = {r["index"]: r for r in read_episodes(mixed)}
     assert episodes[0]["driver"] == "expert" and episodes[1]["driver"] == "policy"
+    assert episodes[1]["prior_correction"] == 1.0 and "prior_correction" not in episodes[0]
     assert 0 < episodes[1]["policy_steps"] < episodes[1]["length"]  # beta 0.25: the expert drove some steps
     np.testing.assert_array_equal(read_table(mixed, 0)["action"], read_table(expert_only, 0)["action"])
     labels, own = read_table(mixed, 1)["action"], read_table(expert_only, 1)["action"]
@@ -253,6 +257,7 @@ def test_dagger_episodes_are_driven_by_the_policy_and_labelled_by_the_expert(tmp
     drivers = json.loads((mixed / "card.json").read_text())["drivers"]
     assert drivers["expert"]["episodes"] == 1
     (key,) = (k for k in drivers if k.startswith("policy"))
+    assert key == "policy mulsa beta 0.25 prior 1"
     assert drivers[key]["episodes"] == 1 and drivers[key]["policy_steps"] == episodes[1]["policy_steps"]
     assert runner.invoke(app, ["generate", "hardness-pretrain", "--out", str(tmp_path / "h"), "--n", "1",
                                "--policy", str(policy)]).exit_code != 0
@@ -261,3 +266,15 @@ def test_dagger_episodes_are_driven_by_the_policy_and_labelled_by_the_expert(tmp
 # what the packing expert ever answers: align (x, y ± or stay, z stay), descend, the four bump reactions
 EXPERT_LABELS = {packing_label(ix, iy, 1) for ix in range(3) for iy in range(3) if (ix, iy) != (1, 1)} | {
     packing_label(1, 1, 0)}
+
+
+def test_a_rollout_crosses_to_a_worker_and_refuses_bad_weights(tmp_path) -> None:
+    from services.mulsa.datasets.dagger import Rollout
+
+    rollout = Rollout(tmp_path / "policy", beta=0.25, prior_correction=1.0)
+    assert Rollout.from_dict(rollout.as_dict()) == rollout
+    assert Rollout.from_dict({"policy_dir": str(tmp_path), "beta": 0.5}).prior_correction == 0.0  # older plans
+    with pytest.raises(ValueError, match="beta"):
+        Rollout(tmp_path, beta=1.5)
+    with pytest.raises(ValueError, match="prior_correction"):
+        Rollout(tmp_path, prior_correction=-1.0)
