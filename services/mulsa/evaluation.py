@@ -18,13 +18,11 @@ import statistics
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
-from schemas.arm import ArmState
 from schemas.mulsa import PolicyStart, PolicyStatus, PolicyStep, PolicyStop, TaskInfo, TaskReset, TaskState
-from schemas.sensors import RgbdFrame
 from schemas.topics import (
     ARM_STATE,
     CAMERA_RGBD,
@@ -37,6 +35,7 @@ from schemas.topics import (
 )
 from services.core import Node, ServiceError
 from services.core import reports as results
+from services.core.pubsub import Subscriber
 from services.core.stack import local_stack
 from services.mulsa.policy.checkpoints import load_card
 from services.mulsa.policy.prior import logit_bias
@@ -53,6 +52,7 @@ STACK_SERVICES = ["task_rig", "sensors", "arm", "mulsa"]
 ARM_ENV = {"TACTEX_ARM_WORKSPACE_HI": "[0.7, 0.1, 0.45]", "TACTEX_ARM_POUR_AXIS": "[0.0, 0.0, -1.0]"}
 RESULTS_JSON = "mulsa.json"
 ROW_NAME = re.compile(r"[A-Za-z0-9_.-]+")  # it names episodes and folders too
+M = TypeVar("M")
 
 
 @dataclass
@@ -83,6 +83,15 @@ def cup_shift(task: str, variant: str, index: int) -> float | None:
     return round(lo + (hi - lo) * ((index * 7) % 11) / 10, 4)
 
 
+async def _stamped(messages: Subscriber[M], t: float) -> M:
+    """The next message of subscription MESSAGES stamped T (the rig re-sends its last arm state while idle,
+    so an arm state stamped T comes)."""
+    while True:
+        message = await messages.recv()
+        if abs(message.stamp.t - t) < 1e-6:
+            return message
+
+
 class Harness:
     """The evaluator's side of the bus: its subscriptions live as long as the stack, because a Zenoh
     subscription declared just before a message is published may not have reached the publisher yet."""
@@ -110,24 +119,28 @@ class Harness:
         and the arm service holds the episode's first arm state: the lockstep rig sends nothing more
         until the arm moves, so a policy started before that frame arrived would begin from the previous
         episode's last one, and a first delta step taken from the previous episode's TCP lands centimetres
-        off (the rig refuses it). A reset is repeatable (same variant and seed, same episode), so a message
-        lost on the way is made good by resetting again."""
+        off (the rig refuses it). The frame waited for is the one stamped like the reset's step-0 task
+        state: a frame of the previous episode still in flight (a loaded machine delays it past the drain)
+        would otherwise pass for it, with the previous episode's arm state, re-sent while idle, to match.
+        A reset is repeatable (same variant and seed, same episode), so a message lost on the way is made
+        good by resetting again."""
         for _ in range(tries):
             self.drain()
             info = await self.node.call(RIG_TASK_RESET, reset)
             try:
-                frame: RgbdFrame = await asyncio.wait_for(self.frames.recv(), wait_s)
-                await asyncio.wait_for(self._arm_state_at(frame.stamp.t), wait_s)
+                first = await asyncio.wait_for(self._first_state(reset), wait_s)
+                await asyncio.wait_for(_stamped(self.frames, first.stamp.t), wait_s)
+                await asyncio.wait_for(_stamped(self.arm_states, first.stamp.t), wait_s)
                 return info
             except TimeoutError:
                 continue
         raise TimeoutError(f"no camera frame and arm state after {tries} resets of the task rig")
 
-    async def _arm_state_at(self, t: float) -> ArmState:
-        """The arm service's state stamped T (the rig re-sends its last state while idle, so it comes)."""
+    async def _first_state(self, reset: TaskReset) -> TaskState:
+        """The task state of the reset's step 0 (the rig publishes it before the frame)."""
         while True:
-            state: ArmState = await self.arm_states.recv()
-            if abs(state.stamp.t - t) < 1e-6:
+            state: TaskState = await self.states.recv()
+            if state.step == 0 and state.variant == reset.variant and state.seed == reset.seed:
                 return state
 
     async def episode(self, model: str, task: str, variant: str, seed: int, max_steps: int,
