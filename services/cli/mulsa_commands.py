@@ -82,7 +82,11 @@ def evaluate(
                                                          "(1 undoes class-balanced sampling; its own table row)")]
     = 0.0,
     row: Annotated[str | None, typer.Option("--row", help="table row name (default: the model's name, with "
-                                                          "-<profile>, -arm<s>, -prior<w> where they apply)")]
+                                                          "-<profile>, -arm<s>, -prior<w>, -ens<n> where they apply)")]
+    = None,
+    ensemble: Annotated[list[Path] | None, typer.Option("--ensemble", help="another checkpoint deciding with "
+                                                                           "--model-dir (mean of the class "
+                                                                           "probabilities); repeat for several")]
     = None,
 ) -> None:
     """Run each policy closed loop through the services (task rig, sensors, arm, mulsa) and write
@@ -96,9 +100,12 @@ def evaluate(
     chosen = tuple(variants) if variants else evaluation.default_variants(task)
     if row is not None and len(model_dirs) > 1:
         raise typer.BadParameter("--row names one row: give one --model-dir with it")
+    if ensemble and len(model_dirs) > 1:
+        raise typer.BadParameter("--ensemble joins one policy: give one --model-dir with it")
     for model_dir in model_dirs:
         runs = asyncio.run(evaluation.evaluate_model(model_dir, task, chosen, episodes, workdir, max_steps, timeout,
-                                                           prior_correction=prior_correction, row=row))
+                                                           prior_correction=prior_correction, row=row,
+                                                           ensemble=tuple(ensemble or ())))
         name = runs[0].model if runs else model_dir.name
         figures = evaluation.write_report(task, name, runs, workdir / "episodes")
         print(json.dumps({"model": name, **{k: v for k, v in figures.items() if k != "attention_mean"}}))

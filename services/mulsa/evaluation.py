@@ -16,6 +16,7 @@ import logging
 import re
 import statistics
 import time
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, TypeVar
@@ -38,6 +39,8 @@ from services.core import reports as results
 from services.core.pubsub import Subscriber
 from services.core.stack import local_stack
 from services.mulsa.policy.checkpoints import load_card
+from services.mulsa.policy.config import PolicyConfig
+from services.mulsa.policy.ensemble import load_members
 from services.mulsa.policy.prior import logit_bias
 from services.mulsa.settings import MulsaSettings
 
@@ -202,16 +205,20 @@ def row_name(card: dict[str, Any], prior_correction: float = 0.0) -> str:
 
 async def evaluate_model(model_dir: Path, task: str, variants: tuple[str, ...], episodes: int, workdir: Path,
                          max_steps: int, timeout_s: float, progress: bool = True,
-                         prior_correction: float = 0.0, row: str | None = None) -> list[EpisodeResult]:
-    """ROW names the table row (default `row_name`): two checkpoints of one model need two names."""
+                         prior_correction: float = 0.0, row: str | None = None,
+                         ensemble: Sequence[Path] = ()) -> list[EpisodeResult]:
+    """ROW names the table row (default `row_name`, `-ens<n>` with ENSEMBLE members): two checkpoints of one
+    model need two names. ENSEMBLE: more checkpoints deciding with MODEL_DIR (services.mulsa.policy.ensemble)."""
     card = load_card(model_dir)
     if card["task"] != task:
         raise ValueError(f"{model_dir} holds a {card['task']} policy, not {task}")
-    name = row or row_name(card, prior_correction)
+    name = row or row_name(card, prior_correction) + (f"-ens{1 + len(ensemble)}" if ensemble else "")
     if not ROW_NAME.fullmatch(name):
         raise ValueError(f"row name {name!r} must be letters, digits, '.', '_' or '-'")
     logit_bias(card, prior_correction)  # a card without class counts fails here, not in the stack's policy
+    load_members(PolicyConfig.from_dict(card["config"]), ensemble, prior_correction)  # so does a mismatched member
     env = {**ARM_ENV, "TACTEX_TASK_RIG_TASK": task, "TACTEX_MULSA_MODEL_DIR": str(model_dir.resolve()),
+           "TACTEX_MULSA_ENSEMBLE_DIRS": json.dumps([str(Path(d).resolve()) for d in ensemble]),
            "TACTEX_MULSA_PRIOR_CORRECTION": str(prior_correction),
            "TACTEX_TASK_RIG_ARM_STIFFNESS": str(arm_stiffness(card)),  # the rig the demonstrations had
            "TACTEX_SENSORS_MIC": ("gripper", "base")[card["config"].get("mic", 1)],

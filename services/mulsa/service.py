@@ -26,6 +26,7 @@ from schemas.topics import ARM_COMMAND, ARM_ESTOP, MULSA_START, MULSA_STATUS, MU
 from services.core import BadRequest, Conflict, Node, ServiceError
 from services.mulsa.history import EpisodeHistory
 from services.mulsa.policy.checkpoints import load_checkpoint
+from services.mulsa.policy.ensemble import load_members
 from services.mulsa.policy.predict import Decision, decide
 from services.mulsa.policy.prior import logit_bias
 from services.mulsa.settings import MulsaSettings
@@ -52,8 +53,10 @@ class EpisodeRunner:
         torch.set_num_threads(settings.threads)
         self.model, card = load_checkpoint(settings.model_dir)
         self.config = self.model.config
-        self.model_id = f"{card['model']}-{card['task']}-{card['profile']}-{card['weights_sha256'][:8]}"
         self.logit_bias = logit_bias(card, settings.prior_correction)
+        self.members = load_members(self.config, settings.ensemble_dirs, settings.prior_correction)
+        self.model_id = "+".join([f"{card['model']}-{card['task']}-{card['profile']}-{card['weights_sha256'][:8]}",
+                                  *(m.weights_sha256[:8] for m in self.members)])
         self.streams = SensorStreams(node, settings, wants_wrist="wrist" in self.config.modalities,
                                      wants_torques="torques" in self.config.modalities)
         self.status = PolicyStatus(state="idle", model_id=self.model_id, task=self.config.task)
@@ -101,7 +104,8 @@ class EpisodeRunner:
                 observation = await self.streams.next_tick(last_t)
                 history.add(observation.tick, observation.audio)
                 started = time.perf_counter()
-                decision: Decision = await asyncio.to_thread(decide, self.model, history.sample(), self.logit_bias)
+                decision: Decision = await asyncio.to_thread(decide, self.model, history.sample(), self.logit_bias,
+                                                         self.members)
                 self._steps_pub.put(PolicyStep(
                     stamp=Stamp(t=observation.t, frame_id="policy"), episode=request.episode, step=step,
                     label=decision.label, delta=list(decision.delta), probabilities=list(decision.probabilities),

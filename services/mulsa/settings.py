@@ -17,6 +17,9 @@ class MulsaSettings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="TACTEX_MULSA_", extra="ignore")
 
     model_dir: Path = Field(DEFAULT_MODEL, description="a policy checkpoint folder (policy.pt + card.json)")
+    ensemble_dirs: list[Path] = Field([], description="more checkpoint folders deciding with model_dir: the mean of "
+                                                      "their class probabilities (services/mulsa/policy/ensemble.py); "
+                                                      "as env a JSON list")
     arm: str = Field("main", pattern=KEY_CHUNK)
     camera: str = Field("table", pattern=KEY_CHUNK)
     wrist_camera: str = Field("wrist", pattern=KEY_CHUNK, description="read only by models that use the wrist view")

@@ -11,8 +11,8 @@ from services.mulsa.policy.model import MulsaPolicy
 from services.mulsa.policy.registry import make_config
 
 
-def tiny_policy(folder: Path, name: str = "mulsa") -> Path:
-    torch.manual_seed(0)
+def tiny_policy(folder: Path, name: str = "mulsa", seed: int = 0) -> Path:
+    torch.manual_seed(seed)
     model = MulsaPolicy(make_config(name, "packing", "cpu", resize=(24, 32), crop=(20, 28), hidden=64))
     save_checkpoint(folder, model, seed=0, command="tests: untrained", metrics={})
     return folder

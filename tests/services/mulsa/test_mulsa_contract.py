@@ -43,12 +43,14 @@ async def status_where(statuses, predicate, timeout: float = 60.0) -> PolicyStat
 
 async def test_closed_loop_start_steps_stop_and_estop(bus: Bus, node: Node, tmp_path: Path) -> None:
     model_dir = tiny_policy(tmp_path / "policy")
+    member_dir = tiny_policy(tmp_path / "member", seed=1)  # an ensemble member: its votes join every decision
     bus.spawn("-m", "sim_rig.tasks", env={"TACTEX_TASK_RIG_TASK": "packing"})
     await wait_alive(node, "task_rig", timeout=60)
     bus.spawn("-m", "services.sensors", env={"TACTEX_SENSORS_MIC": "base"})
     arm_states = node.subscribe(ARM_STATE, arm="main")
     bus.spawn("-m", "services.arm", env=ARM_ENV)
-    bus.spawn("-m", "services.mulsa", env={"TACTEX_MULSA_MODEL_DIR": str(model_dir)})
+    bus.spawn("-m", "services.mulsa", env={"TACTEX_MULSA_MODEL_DIR": str(model_dir),
+                                           "TACTEX_MULSA_ENSEMBLE_DIRS": json.dumps([str(member_dir)])})
     await wait_alive(node, "arm", timeout=60)
     await asyncio.wait_for(arm_states.recv(), 30)
     await wait_alive(node, "mulsa", timeout=90)
@@ -63,6 +65,7 @@ async def test_closed_loop_start_steps_stop_and_estop(bus: Bus, node: Node, tmp_
     # the step limit: exactly 4 decisions, each followed by one rig control step
     started = await node.call(MULSA_START, PolicyStart(episode="four", task="packing", max_steps=4))
     assert started.state == "running" and started.model_id.startswith("mulsa-packing-cpu-")
+    assert started.model_id.count("+") == 1  # primary + one member
     with pytest.raises(Conflict, match="running"):
         await node.call(MULSA_START, PolicyStart(episode="again", task="packing"))
     ended = await status_where(statuses, lambda s: s.episode == "four" and s.state != "running")
