@@ -206,9 +206,10 @@ def row_name(card: dict[str, Any], prior_correction: float = 0.0) -> str:
 async def evaluate_model(model_dir: Path, task: str, variants: tuple[str, ...], episodes: int, workdir: Path,
                          max_steps: int, timeout_s: float, progress: bool = True,
                          prior_correction: float = 0.0, row: str | None = None,
-                         ensemble: Sequence[Path] = ()) -> list[EpisodeResult]:
+                         ensemble: Sequence[Path] = (), seed_base: int = SEED_BASE) -> list[EpisodeResult]:
     """ROW names the table row (default `row_name`, `-ens<n>` with ENSEMBLE members): two checkpoints of one
-    model need two names. ENSEMBLE: more checkpoints deciding with MODEL_DIR (services.mulsa.policy.ensemble)."""
+    model need two names. ENSEMBLE: more checkpoints deciding with MODEL_DIR (services.mulsa.policy.ensemble).
+    Episode i of a variant runs seed SEED_BASE + i: another base repeats a row on fresh episodes."""
     card = load_card(model_dir)
     if card["task"] != task:
         raise ValueError(f"{model_dir} holds a {card['task']} policy, not {task}")
@@ -231,7 +232,7 @@ async def evaluate_model(model_dir: Path, task: str, variants: tuple[str, ...], 
         await harness.settle()
         for variant in variants:
             for i in range(episodes):
-                result = await harness.episode(name, task, variant, SEED_BASE + i, max_steps,
+                result = await harness.episode(name, task, variant, seed_base + i, max_steps,
                                                cup_shift(task, variant, i), timeout_s)
                 out.append(result)
                 if progress:
@@ -327,7 +328,8 @@ def write_report(task: str, model: str, results_: list[EpisodeResult], episodes_
     data = merge_results(json_path, task, model, figures)
     rows = table_rows(task, data[task])
     notes = ("Closed loop through the services (task rig in lockstep, sensors, arm, mulsa policy service), "
-             f"evaluation seeds {SEED_BASE}+i; " + ("success = peg seated within the step limit." if task == "packing"
+             f"evaluation seeds {SEED_BASE}+i (another base where a row's command names `--seed-base`); "
+             + ("success = peg seated within the step limit." if task == "packing"
              else "pour error = |poured − 40 g| when the pour ends; fixed cup shifted 5–10 mm.")
              + " Run one `tactex eval mulsa` per model; rows accumulate. Per-episode records: "
              f"`{episodes_dir}`.\n\nPer model:\n" + "\n".join(f"- {name}: `{f.get('command', '?')}`"
