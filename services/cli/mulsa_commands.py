@@ -88,10 +88,11 @@ def evaluate(
                                                                            "--model-dir (mean of the class "
                                                                            "probabilities); repeat for several")]
     = None,
-    seed_base: Annotated[int, typer.Option("--seed-base", min=0, help="episode i runs seed BASE + i (default: the "
-                                                                      "evaluation seeds; another base repeats a row "
-                                                                      "on fresh episodes)")]
-    = 100_000,
+    seed_base: Annotated[int | None, typer.Option("--seed-base", min=0, help="episode i runs seed BASE + i "
+                                                                             "(default: the evaluation seeds, 100000; "
+                                                                             "another base repeats a row on fresh "
+                                                                             "episodes)")]
+    = None,
 ) -> None:
     """Run each policy closed loop through the services (task rig, sensors, arm, mulsa) and write
     docs/results/mulsa_<task>.md, mulsa.json and attention plots."""
@@ -109,7 +110,9 @@ def evaluate(
     for model_dir in model_dirs:
         runs = asyncio.run(evaluation.evaluate_model(model_dir, task, chosen, episodes, workdir, max_steps, timeout,
                                                            prior_correction=prior_correction, row=row,
-                                                           ensemble=tuple(ensemble or ()), seed_base=seed_base))
+                                                           ensemble=tuple(ensemble or ()),
+                                                           seed_base=evaluation.SEED_BASE if seed_base is None
+                                                           else seed_base))
         name = runs[0].model if runs else model_dir.name
         figures = evaluation.write_report(task, name, runs, workdir / "episodes")
         print(json.dumps({"model": name, **{k: v for k, v in figures.items() if k != "attention_mean"}}))
