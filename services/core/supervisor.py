@@ -24,6 +24,7 @@ from pydantic_settings import BaseSettings, SettingsConfigDict
 from services.core.lifecycle import SUPERVISOR_PID_ENV
 from services.core.node import Node
 from services.core.settings import DEFAULT_ROUTER, CoreSettings, EnvList
+from services.core.waiting import wait_event
 
 log = logging.getLogger(__name__)
 
@@ -198,8 +199,7 @@ class Supervisor:
     async def _supervise(self) -> None:
         while not self.stopping.is_set():
             await self._restart_crashed()
-            with contextlib.suppress(TimeoutError):
-                await asyncio.wait_for(self.stopping.wait(), 0.2)
+            await wait_event(self.stopping, 0.2)
 
     async def _restart_crashed(self) -> None:
         for child in [self.router, *self.children]:

@@ -61,6 +61,7 @@ class EpisodeRunner:
                                      wants_torques="torques" in self.config.modalities)
         self.status = PolicyStatus(state="idle", model_id=self.model_id, task=self.config.task)
         self._task: asyncio.Task | None = None
+        self._unwinding: asyncio.Task | None = None  # the last stopped episode's task, until it is done
         self._status_pub = node.publisher(MULSA_STATUS)
         self._steps_pub = node.publisher(MULSA_STEP)
 
@@ -74,6 +75,11 @@ class EpisodeRunner:
             raise BadRequest(f"the loaded policy ({self.model_id}) is for {self.config.task}, not {request.task}")
         if self._task is not None and not self._task.done():
             raise Conflict(f"episode {self.status.episode!r} is running; stop it first")
+        if self._unwinding is not None and not self._unwinding.done():
+            # a stopped episode whose tick has not unwound yet could still send the arm one more step
+            await asyncio.wait({self._unwinding}, timeout=STOP_WAIT_S)
+            if not self._unwinding.done():
+                raise Conflict("the previous episode is still unwinding after its stop; try again shortly")
         status = self._set(state="running", episode=request.episode, steps=0, reason=None, message="")
         self._task = asyncio.create_task(self._run(request), name=f"mulsa.{request.episode}")
         return status
@@ -89,6 +95,7 @@ class EpisodeRunner:
         task, self._task = self._task, None
         if task is None or task.done():
             return
+        self._unwinding = task
         task.cancel()
         # A stop answers promptly even if the tick it interrupts is slow to unwind (a busy CPU).
         await asyncio.wait({task}, timeout=STOP_WAIT_S)
@@ -106,6 +113,8 @@ class EpisodeRunner:
                 started = time.perf_counter()
                 decision: Decision = await asyncio.to_thread(decide, self.model, history.sample(), self.logit_bias,
                                                          self.members)
+                if not self._current():
+                    return  # stopped, though the cancel did not reach this task: never step the arm again
                 self._steps_pub.put(PolicyStep(
                     stamp=Stamp(t=observation.t, frame_id="policy"), episode=request.episode, step=step,
                     label=decision.label, delta=list(decision.delta), probabilities=list(decision.probabilities),
@@ -116,10 +125,16 @@ class EpisodeRunner:
                                      timeout=self.settings.arm_timeout_s + 1.0)
                 last_t = observation.t
                 self.status = self.status.model_copy(update={"steps": step + 1})
-            self._set(state="stopped", reason="timeout", message=f"{request.max_steps} steps")
+            if self._current():
+                self._set(state="stopped", reason="timeout", message=f"{request.max_steps} steps")
         except ServiceError as exc:
             log.warning("episode failed", extra={"episode": request.episode, "error": exc.message})
-            self._set(state="failed", reason="error", message=exc.message)
+            if self._current():  # a stopped episode's late error is not the next episode's status
+                self._set(state="failed", reason="error", message=exc.message)
+
+    def _current(self) -> bool:
+        """Whether the calling task is the running episode's (a stop hands the episode over at once)."""
+        return self._task is asyncio.current_task()
 
 
 async def main(node: Node, settings: MulsaSettings | None = None) -> None:

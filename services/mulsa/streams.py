@@ -18,6 +18,7 @@ import numpy as np
 from schemas.sensors import AudioChunk, RgbdFrame, TactileFrame, Wrench
 from schemas.topics import AUDIO_CHUNK, CAMERA_RGBD, TACTILE_FRAME, WRENCH
 from services.core import Node, RequestTimeout
+from services.core.waiting import wait_event
 from services.mulsa.history import Tick
 from services.mulsa.settings import MulsaSettings
 
@@ -104,10 +105,7 @@ class SensorStreams:
                                      f"{self.settings.tactile!r}, mic {self.settings.mic!r}) within "
                                      f"{self.settings.observation_timeout_s:g} s")
             self.changed.clear()
-            try:
-                await asyncio.wait_for(self.changed.wait(), remaining)
-            except TimeoutError:
-                pass
+            await wait_event(self.changed, remaining)
         frame = self.frame
         assert frame is not None and self.tactile is not None
         t = frame.stamp.t

@@ -21,6 +21,7 @@ from schemas.rig import TruthMasksQuery
 from schemas.sensors import DepthFilterRequest
 from schemas.topics import CAMERA_RGBD, DEPTH_FILTERED, DETECT, DETECTIONS, RIG_TRUTH_MASKS
 from services.core import BadRequest, Node, RequestTimeout
+from services.core.waiting import wait_event
 from services.segmentation.backends import NEEDS_TRUTH, BackendContext, TruthSource, make_backend
 from services.segmentation.centroid import Pinhole
 from services.segmentation.detector import detect
@@ -45,11 +46,7 @@ class FrameWatch:
         if self.last_seen is not None and time.monotonic() - self.last_seen <= within_s:
             return True
         self.arrived.clear()
-        try:
-            await asyncio.wait_for(self.arrived.wait(), within_s)
-        except TimeoutError:
-            return False
-        return True
+        return await wait_event(self.arrived, within_s)
 
     def age_s(self) -> float | None:
         return None if self.last_seen is None else round(time.monotonic() - self.last_seen, 3)

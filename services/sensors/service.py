@@ -29,6 +29,7 @@ from schemas.topics import (
     Topic,
 )
 from services.core import BadRequest, Node, NotFound, Publisher, ServiceError, ServiceUnavailable
+from services.core.waiting import wait_event
 from services.sensors.audio import AudioRing
 from services.sensors.backends import KINDS, Driver, Kind, make_driver
 from services.sensors.calibration import ExtrinsicsStore, check_rigid
@@ -69,9 +70,7 @@ async def wait_for(device: Device, ready: Callable[[], bool], timeout: float) ->
         if remaining <= 0:
             return False
         device.changed.clear()
-        try:
-            await asyncio.wait_for(device.changed.wait(), remaining)
-        except TimeoutError:
+        if not await wait_event(device.changed, remaining):
             return ready()
     return True
 

@@ -88,6 +88,10 @@ async def test_closed_loop_start_steps_stop_and_estop(bus: Bus, node: Node, tmp_
     await asyncio.wait_for(steps.recv(), 30)
     stopped = await node.call(MULSA_STOP, PolicyStop(reason="operator"))
     assert (stopped.state, stopped.reason) == ("stopped", "stopped")
+    await asyncio.sleep(0.5)  # a move already sent when the stop came may still land
+    harness.drain()
+    await asyncio.sleep(1.5)  # 15 control periods: a policy that ran on would have stepped the rig
+    assert states.try_recv() is None and steps.try_recv() is None
 
     # e-stop
     await node.call(MULSA_START, PolicyStart(episode="estop", task="packing", max_steps=1000))
