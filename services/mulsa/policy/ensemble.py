@@ -2,8 +2,8 @@
 
 Two training runs of one recipe can fail different bases closed loop (e.g. two seeds of the 240-episode
 wrist recipe, services/mulsa/README.md), each by a step too many near contact. Averaging their
-probabilities is the standard way to cut such run-to-run variance; that pair failed 3 of 160 packing
-episodes where its better member alone failed 5 (same README). Each member builds its own inputs
+probabilities is the standard way to cut such run-to-run variance; that pair failed 9 of 240 packing
+episodes where its better member alone failed 11, on other bases (same README). Each member builds its own inputs
 from the shared sample and keeps its own prior correction; the primary policy (the first) supplies the
 attention shares. Members must act in the primary's action space on the same history.
 """
