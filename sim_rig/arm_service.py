@@ -16,6 +16,7 @@ from schemas.base import Pose, Quaternion, Stamp, Vector3
 from schemas.rig import RigArmMove, RigArmMoveResult, RigArmStop
 from schemas.sensors import AudioChunk, TactileFrame, Wrench
 from services.core import BadRequest, Conflict, RequestTimeout
+from services.core.waiting import within
 from sim_rig.control.cartesian import tool_down
 from sim_rig.control.errors import MotionError
 from sim_rig.devices import pad_wrench
@@ -74,7 +75,7 @@ class ArmService:
         future: asyncio.Future = asyncio.get_running_loop().create_future()
         self._waiters.append((future, started))
         try:
-            completed = await asyncio.wait_for(asyncio.shield(future), request.timeout_s)
+            completed = await within(asyncio.shield(future), request.timeout_s)
         except TimeoutError as exc:
             raise RequestTimeout(f"the move did not end within {request.timeout_s:g} s") from exc
         if controller.error is not None:

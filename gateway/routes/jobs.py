@@ -14,6 +14,7 @@ from schemas.jobs import TERMINAL_STATES, JobList, JobListQuery, JobQuery, JobSt
 from schemas.topics import JOB_CANCEL, JOB_EVENTS, JOB_GET, JOB_LIST, JOB_SUBMIT
 from services.core import RequestTimeout, ServiceError, ServiceUnavailable
 from services.core.bridge import SubscriberOverrun
+from services.core.waiting import within
 
 router = APIRouter(tags=["jobs"])
 
@@ -52,7 +53,7 @@ async def _until_done(node: NodeDep, job_id: str, timeout_s: float) -> JobStatus
                 raise RequestTimeout(f"job {job_id} is still {job.state} after {timeout_s:g} s; follow it at "
                                      f"/jobs/{job_id}", service="gateway", details={"job_id": job_id})
             try:  # an event, or a re-read every second in case one was missed
-                await asyncio.wait_for(events.recv(), min(left, 1.0))
+                await within(events.recv(), min(left, 1.0))
             except (TimeoutError, SubscriberOverrun):
                 pass
     finally:

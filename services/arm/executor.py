@@ -8,6 +8,7 @@ from collections.abc import Awaitable, Callable
 
 from schemas.arm import ArmCommand, ArmResult, EStop, Stop
 from services.core import Cancelled, Conflict, RequestTimeout
+from services.core.waiting import within
 
 Runner = Callable[[ArmCommand], Awaitable[ArmResult]]
 
@@ -44,7 +45,7 @@ class Executor:
         self._queue.append((command, future))
         self._wake.set()
         try:
-            return await asyncio.wait_for(asyncio.shield(future), timeout_s)
+            return await within(asyncio.shield(future), timeout_s)
         except TimeoutError:
             if self._running is future:
                 await self._abort("timed out", emergency=False, queued_too=False)

@@ -15,6 +15,7 @@ from services.arm.safety import ForceGuard, check_workspace
 from services.arm.settings import ArmSettings
 from services.arm.tactile_client import TactileClient
 from services.core import InternalError, Node, ServiceError, ServiceUnavailable
+from services.core.waiting import within
 
 log = logging.getLogger(__name__)
 
@@ -53,7 +54,7 @@ async def main(node: Node, settings: ArmSettings | None = None) -> None:
 
     async def command(request: ArmCommandRequest) -> ArmResult:
         try:  # a command that comes while the backend connects waits a little, rather than failing
-            await asyncio.wait_for(ready.wait(), settings.connect_wait_s)
+            await within(ready.wait(), settings.connect_wait_s)
         except TimeoutError:
             raise ServiceUnavailable(f"arm backend {settings.backend!r} is not connected") from None
         cmd = request.command

@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import asyncio
 from typing import TypeVar
 
 from schemas.perception import ContactState, ReferenceSet, SetReference
 from schemas.sensors import TactileFrame
 from schemas.topics import CONTACT_STATE, TACTILE_FRAME, TACTILE_REFERENCE
 from services.core import Node, RequestTimeout, Subscriber
+from services.core.waiting import within
 
 T = TypeVar("T", TactileFrame, ContactState)
 
@@ -49,6 +49,6 @@ class TactileClient:
                     return message
 
         try:
-            return await asyncio.wait_for(first(), self.timeout_s)
+            return await within(first(), self.timeout_s)
         except TimeoutError:
             raise RequestTimeout(f"no {what} within {self.timeout_s:g} s") from None

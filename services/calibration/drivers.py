@@ -8,7 +8,6 @@ after the arm came to rest, and hands the result to whoever publishes extrinsics
 
 from __future__ import annotations
 
-import asyncio
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -22,6 +21,7 @@ from services.calibration.board import camera_matrix
 from services.calibration.geometry import from_pose, invert, to_pose
 from services.calibration.ik import BoardIK
 from services.calibration.sampling import SampledPose
+from services.core.waiting import within
 
 MOVE_TIMEOUT_SIM_S = 15.0  # a joint move across the workspace takes ~3 s at the calibration speed
 # Cartesian waypoints along a joint-space path: short enough that the arm's local, straight-line IK
@@ -149,7 +149,7 @@ class BusDriver:
 
     async def _current(self) -> ArmState:
         if self._state is None:
-            state = await asyncio.wait_for(self._states.recv(), self.state_timeout_s)
+            state = await within(self._states.recv(), self.state_timeout_s)
             if state is None:
                 raise ConnectionError(f"arm {self.arm!r}: state subscription closed")
             self._state = state
@@ -183,7 +183,7 @@ class BusDriver:
         # Only a frame stamped after the arm came to rest shows the board where the arm says it is
         # (stamps are the rig's clock on the rig, the wall clock on hardware: the same clock as the arm's).
         settled_at = self._state.stamp.t if self._state is not None else -np.inf
-        frame = await asyncio.wait_for(self._frame_after(settled_at), self.frame_timeout_s)
+        frame = await within(self._frame_after(settled_at), self.frame_timeout_s)
         k = frame.intrinsics
         return Frame(frame.rgb, camera_matrix(k.fx, k.fy, k.cx, k.cy), np.array(k.distortion, dtype=float))
 

@@ -11,6 +11,7 @@ from schemas.rig import GenerateScene, SceneLoad
 from schemas.topics import JOB_EVENTS, JOB_GET, JOB_SUBMIT, RIG_SCENE_LOAD
 from services.cli.bus_commands import quiet_node
 from services.core import Node, ServiceError
+from services.core.waiting import within
 
 
 def scene_request(scene: Path | None, seed: int | None, n_objects: int) -> SceneLoad | None:
@@ -47,7 +48,7 @@ async def follow(node: Node, job_id: str, timeout: float) -> JobStatus:
         if left <= 0:
             raise TimeoutError
         try:
-            event = await asyncio.wait_for(events.recv(), min(left, 1.0))
+            event = await within(events.recv(), min(left, 1.0))
         except TimeoutError:
             event = None  # re-read the status: an event may have come before the subscription
         if event is not None and event.seq > job.last_event_seq:

@@ -24,7 +24,7 @@ from pydantic_settings import BaseSettings, SettingsConfigDict
 from services.core.lifecycle import SUPERVISOR_PID_ENV
 from services.core.node import Node
 from services.core.settings import DEFAULT_ROUTER, CoreSettings, EnvList
-from services.core.waiting import wait_event
+from services.core.waiting import wait_event, within
 
 log = logging.getLogger(__name__)
 
@@ -117,7 +117,7 @@ class Child:
         with contextlib.suppress(ProcessLookupError):
             os.killpg(self.process.pid, signal.SIGTERM)
         try:
-            await asyncio.wait_for(self.process.wait(), timeout)
+            await within(self.process.wait(), timeout)
         except TimeoutError:
             log.warning("did not stop in time, killing", extra={"child": self.name})
             with contextlib.suppress(ProcessLookupError):

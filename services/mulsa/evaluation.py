@@ -38,6 +38,7 @@ from services.core import Node, ServiceError
 from services.core import reports as results
 from services.core.pubsub import Subscriber
 from services.core.stack import local_stack
+from services.core.waiting import within
 from services.mulsa.policy.checkpoints import load_card
 from services.mulsa.policy.config import PolicyConfig
 from services.mulsa.policy.ensemble import load_members
@@ -131,9 +132,9 @@ class Harness:
             self.drain()
             info = await self.node.call(RIG_TASK_RESET, reset)
             try:
-                first = await asyncio.wait_for(self._first_state(reset), wait_s)
-                await asyncio.wait_for(_stamped(self.frames, first.stamp.t), wait_s)
-                await asyncio.wait_for(_stamped(self.arm_states, first.stamp.t), wait_s)
+                first = await within(self._first_state(reset), wait_s)
+                await within(_stamped(self.frames, first.stamp.t), wait_s)
+                await within(_stamped(self.arm_states, first.stamp.t), wait_s)
                 return info
             except TimeoutError:
                 continue

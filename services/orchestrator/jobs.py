@@ -20,6 +20,7 @@ from schemas.jobs import (
 )
 from schemas.topics import JOB_EVENTS
 from services.core import Conflict, Node, NotFound, ServiceError
+from services.core.waiting import within
 from services.orchestrator.pipeline import Report
 from services.orchestrator.store import JobStore, utcnow
 
@@ -127,7 +128,7 @@ class JobRunner:
         if self.on_cancel is None:
             return
         try:
-            await asyncio.wait_for(self.on_cancel(), STOP_WAIT_S)
+            await within(self.on_cancel(), STOP_WAIT_S)
         except (ServiceError, TimeoutError) as exc:
             log.warning("could not stop after cancelling", extra={"error": str(exc)})
 

@@ -10,6 +10,7 @@ from schemas.perception import ContactState, ReferenceSet, SetReference
 from schemas.sensors import TactileFrame
 from schemas.topics import CONTACT_STATE, HARDNESS, TACTILE_FRAME, TACTILE_REFERENCE
 from services.core import BadRequest, Node, RequestTimeout
+from services.core.waiting import within
 from services.tactile.contact import ContactDetector
 from services.tactile.inference import HardnessEstimator
 from services.tactile.settings import TactileSettings
@@ -36,7 +37,7 @@ async def main(node: Node, settings: TactileSettings | None = None) -> None:
         entry = (request.after_t, asyncio.get_running_loop().create_future())
         waiting.append(entry)
         try:
-            return await asyncio.wait_for(entry[1], settings.reference_timeout_s)
+            return await within(entry[1], settings.reference_timeout_s)
         except TimeoutError as exc:
             raise RequestTimeout(f"no frame from {settings.sensor} within {settings.reference_timeout_s:g} s") from exc
         finally:  # a request given up on must not set the reference later (e.g. on a clock restarted by a new scene)

@@ -9,6 +9,7 @@ from collections.abc import Callable
 from schemas.arm import ArmState
 from schemas.base import Pose
 from services.core import ServiceUnavailable
+from services.core.waiting import within
 
 
 class ArmDriver(ABC):
@@ -64,6 +65,6 @@ class ArmDriver(ABC):
 
     async def first_state(self, timeout_s: float, what: str) -> ArmState:
         try:
-            return self.latest or await asyncio.wait_for(self.next_state(), timeout_s)
+            return self.latest or await within(self.next_state(), timeout_s)
         except TimeoutError:
             raise ServiceUnavailable(f"no arm state from {what} within {timeout_s:g} s") from None
